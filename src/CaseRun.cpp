@@ -1,8 +1,11 @@
 #include "CaseRun.hpp"
 
+#include "AtomicFile.hpp"
 #include "CaseModel.hpp"
+#include "CasePhysics.hpp"
 #include "Checkpoint.hpp"
 #include "OutputParticles.hpp"
+#include "TimeSeriesFile.hpp"
 
 #include <tlsph/Solver.hpp>
 
@@ -21,25 +24,70 @@
 #include <map>
 #include <sstream>
 
+#include <csignal>
+#include <cstring>
+
+#include <signal.h>
 #include <unistd.h>
 
 namespace tlsph
 {
 namespace fs = std::filesystem;
 
-void prepareOutputDirectory(std::string const& dir, bool overwrite)
+bool writtenByTlsph(std::string const& name)
+{
+    auto numbered = [&](std::string const& prefix, std::string const& suffix)
+    {
+        if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
+            name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+            return false;
+        auto const digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+        return std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+    };
+    for (char const* suffix : {".h5", ".h5.tmp"})
+        if (numbered("checkpoint_", suffix) || numbered("particles_", suffix))
+            return true;
+    for (char const* f : {"particles.xdmf", "particles.xdmf.tmp", "timeseries.csv", "summary.json",
+                          "summary.json.tmp", "probes.json", "probes.json.tmp", "plot.log",
+                          "energy.png", "momentum.png", "probes.png", "pairs.csv", "gradients.csv"})
+        if (name == f)
+            return true;
+    return false;
+}
+
+void checkOutputDirectory(std::string const& dir, bool overwrite)
 {
     fs::path const p(dir);
+    if (!fs::exists(p))
+        return;
+    if (!fs::is_directory(p))
+        throw std::runtime_error("output path '" + dir + "' exists and is not a folder");
+    if (!fs::is_empty(p) && !overwrite)
+        throw std::runtime_error("output folder '" + dir +
+                                 "' exists and is not empty; choose another or pass --overwrite");
+}
+
+std::vector<std::string> prepareOutputDirectory(std::string const& dir, bool overwrite)
+{
+    checkOutputDirectory(dir, overwrite);
+    fs::path const p(dir);
+    std::vector<std::string> kept;
     if (fs::exists(p))
     {
-        if (!fs::is_directory(p))
-            throw std::runtime_error("output path '" + dir + "' exists and is not a folder");
-        if (!fs::is_empty(p) && !overwrite)
-            throw std::runtime_error(
-                "output folder '" + dir +
-                "' exists and is not empty; choose another or pass --overwrite");
+        std::vector<fs::path> remove;
+        for (auto const& e : fs::directory_iterator(p))
+        {
+            if (e.is_regular_file() && writtenByTlsph(e.path().filename().string()))
+                remove.push_back(e.path());
+            else
+                kept.push_back(e.path().filename().string());
+        }
+        for (auto const& f : remove)
+            fs::remove(f);
+        std::sort(kept.begin(), kept.end());
     }
     fs::create_directories(p);
+    return kept;
 }
 
 namespace
@@ -183,49 +231,6 @@ std::string csvHeader(DynamicsCase const& c)
     return h;
 }
 
-// Keeps the rows up to `step` of a time series written before a restart.
-void truncateTimeSeries(std::string const& path, std::string const& header, long step)
-{
-    std::ifstream in(path);
-    std::vector<std::string> keep;
-    std::string line;
-    bool first = true;
-    while (std::getline(in, line))
-    {
-        if (first)
-        {
-            first = false;
-            if (line != header)
-                throw std::runtime_error("'" + path +
-                                         "' has other columns than this case writes; restart into "
-                                         "another output folder (--output)");
-            continue;
-        }
-        auto const comma = line.find(',');
-        if (comma == std::string::npos)
-            continue;
-        long s = -1;
-        try
-        {
-            s = std::stol(line.substr(0, comma));
-        }
-        catch (...)
-        {
-            continue;
-        }
-        // a complete row has as many fields as the header
-        if (std::count(line.begin(), line.end(), ',') !=
-            std::count(header.begin(), header.end(), ','))
-            continue;
-        if (s <= step)
-            keep.push_back(line);
-    }
-    std::ofstream out(path, std::ios::trunc);
-    out << header << "\n";
-    for (auto const& l : keep)
-        out << l << "\n";
-}
-
 std::string findPlotScript()
 {
     if (char const* env = std::getenv("TLSPH_PLOT_SCRIPT"))
@@ -278,6 +283,132 @@ double pWaveSpeed(BodyModel const& b)
     return std::sqrt((b.material.bulkModulus() + 4.0 * b.material.shearModulus() / 3.0) /
                      b.material.rho0);
 }
+
+// A step that no run can use, before the first step: zero, not finite, below the case's
+// dt_floor, or so small that end_time needs more than 1e12 steps (a density of 1e-300 gave
+// dt = 0 and a run that never advanced).
+void checkInitialTimeStep(DynamicsCase const& c, CaseSolver const& solver)
+{
+    double const dt = solver.stableTimeStep();
+    double const maxSteps = 1e12;
+    if (dt > 0.0 && std::isfinite(dt) && dt >= c.dtFloor && c.endTime / dt <= maxSteps)
+        return;
+    int const i = solver.timeStepParticle();
+    std::string who = "the contact springs";
+    std::string where = c.file;
+    if (i >= 0 && i < solver.particles().numOwned)
+    {
+        auto body = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), solver.particles().body);
+        auto const& b = c.bodies[std::size_t(body(i))];
+        who = fmt::format("particle {} of body '{}' (material '{}', density {:.4g} kg/m^3, P-wave "
+                          "speed {:.4g} m/s)",
+                          i, b.name, b.materialParameters.name, b.model.material.rho0,
+                          pWaveSpeed(b.model));
+        where = b.where + ": key 'material'";
+    }
+    std::string expected = c.dtFloor > 0.0 ? fmt::format("a step of at least time.dt_floor = {:.4g} s", c.dtFloor)
+                                           : "a positive time step";
+    throw CaseError(fmt::format("{}: the time step at t = 0 is {:.4g} s, set by {}; expected {} "
+                                "that reaches end_time = {:.4g} s in at most {:.0e} steps",
+                                where, dt, who, expected, c.endTime, maxSteps));
+}
+
+// A checkpoint must hold the particles this case builds: same ids, bodies, reference positions,
+// masses, densities, smoothing lengths and constraints.
+void checkSameReference(HostParticles const& built, HostParticles const& saved,
+                        std::string const& file)
+{
+    auto a = built;
+    auto b = saved;
+    forEachParticleFieldPair(
+        a, b,
+        [&](char const* name, auto& va, auto& vb)
+        {
+            std::string const n = name;
+            if (n != "gid" && n != "body" && n != "X" && n != "mass" && n != "rho0" && n != "h" &&
+                n != "constraint" && n != "prescribedV")
+                return;
+            std::size_t const row = va.span() / std::size_t(a.numOwned);
+            for (std::size_t k = 0; k < va.span(); ++k)
+                if (std::memcmp(va.data() + k, vb.data() + k, sizeof(*va.data())) != 0)
+                    throw std::runtime_error(fmt::format(
+                        "checkpoint '{}' does not belong to this case: field '{}' of particle {} "
+                        "differs from what the case builds (another geometry, material or particle "
+                        "file)",
+                        file, n, k / row));
+        });
+}
+
+// SIGINT and SIGTERM while a run is going: the loop finishes its step, writes a checkpoint and
+// the summary, and the run ends with 128 + the signal. A second signal acts at once (the default
+// action). SIGXFSZ is ignored, so that a file-size limit makes a write fail with EFBIG, which is
+// reported, instead of killing the process.
+volatile std::sig_atomic_t receivedSignal = 0;
+
+extern "C" void onStopSignal(int sig)
+{
+    receivedSignal = sig;
+    std::signal(sig, SIG_DFL);
+}
+
+class SignalGuard
+{
+  public:
+    SignalGuard()
+    {
+        receivedSignal = 0;
+        struct sigaction a = {};
+        a.sa_handler = onStopSignal;
+        sigemptyset(&a.sa_mask);
+        sigaction(SIGINT, &a, &oldInt_);
+        sigaction(SIGTERM, &a, &oldTerm_);
+        struct sigaction ignore = {};
+        ignore.sa_handler = SIG_IGN;
+        sigemptyset(&ignore.sa_mask);
+        sigaction(SIGXFSZ, &ignore, &oldXfsz_);
+    }
+    ~SignalGuard()
+    {
+        sigaction(SIGINT, &oldInt_, nullptr);
+        sigaction(SIGTERM, &oldTerm_, nullptr);
+        sigaction(SIGXFSZ, &oldXfsz_, nullptr);
+    }
+    SignalGuard(SignalGuard const&) = delete;
+    SignalGuard& operator=(SignalGuard const&) = delete;
+    int received() const { return receivedSignal; }
+
+  private:
+    struct sigaction oldInt_, oldTerm_, oldXfsz_;
+};
+
+// Removes an output folder this run created, unless the run got as far as its first step: a
+// run that fails before it leaves nothing behind.
+class NewFolderGuard
+{
+  public:
+    explicit NewFolderGuard(std::string dir) : dir_(std::move(dir)), created_(!fs::exists(dir_)) {}
+    ~NewFolderGuard()
+    {
+        if (created_ && !keep_)
+        {
+            std::error_code ignored;
+            fs::remove_all(dir_, ignored);
+        }
+    }
+    NewFolderGuard(NewFolderGuard const&) = delete;
+    NewFolderGuard& operator=(NewFolderGuard const&) = delete;
+    void keep() { keep_ = true; }
+
+  private:
+    std::string dir_;
+    bool created_;
+    bool keep_ = false;
+};
+
+void say(std::ostream& log, std::string const& line)
+{
+    log << line << std::flush; // line-buffered, also when redirected to a file
+}
 } // namespace
 
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
@@ -294,8 +425,8 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         {
             std::vector<std::string> skipped;
             restartFile = latestCheckpoint(options.restart, &skipped);
-            for (auto const& s : skipped)
-                log << "restart: skipping " << s << "\n";
+            for (auto const& sk : skipped)
+                say(log, "restart: skipping " + sk + "\n");
             if (restartFile.empty())
                 throw std::runtime_error("no complete checkpoint in '" + options.restart + "'");
         }
@@ -303,48 +434,89 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
             restartFile = options.restart;
     }
     std::string dir = options.output;
-    bool continueInPlace = false;
     if (dir.empty())
         dir = restartFile.empty() ? "output" : fs::absolute(restartFile).parent_path().string();
-    if (!restartFile.empty() && fs::exists(dir) &&
-        fs::equivalent(fs::absolute(dir), fs::absolute(restartFile).parent_path()))
-        continueInPlace = true;
-    if (continueInPlace)
-        fs::create_directories(dir);
-    else
-        prepareOutputDirectory(dir, options.overwrite);
+    bool const continueInPlace =
+        !restartFile.empty() && fs::exists(dir) &&
+        fs::equivalent(fs::absolute(dir), fs::absolute(restartFile).parent_path());
+    if (!continueInPlace)
+        checkOutputDirectory(dir, options.overwrite);
 
+    // Everything that can refuse the case happens before the output folder is touched.
     CaseSolver solver(pb.build<DeviceMemory>(), bodyModels(c), solverSettings(c));
     ProbeReader probes(c, pb, solver);
     long const n = solver.particles().numOwned;
+    std::string const physics = casePhysics(root, c);
 
     double e0 = solver.energy().total();
     double maxError = 0.0;
-    if (!restartFile.empty())
+    if (restartFile.empty())
+        checkInitialTimeStep(c, solver);
+    else
     {
         auto const ck = readCheckpoint(restartFile);
+        auto const changes = physicsDifferences(ck.physics, physics);
+        if (!changes.empty())
+        {
+            std::string list;
+            for (std::size_t k = 0; k < changes.size() && k < 8; ++k)
+                list += (k ? "; " : "") + changes[k];
+            if (changes.size() > 8)
+                list += fmt::format("; and {} more", changes.size() - 8);
+            std::string may;
+            for (auto const& k : restartMayChange())
+                may += (may.empty() ? "" : ", ") + k;
+            throw std::runtime_error(fmt::format(
+                "checkpoint '{}' was written for other physics than '{}' sets: {}. A restart may "
+                "change only {}; run the changed case from the start (without --restart)",
+                restartFile, c.file, list, may));
+        }
+        checkSameReference(hostCopyInGidOrder(solver.particles()), ck.particles, restartFile);
         restoreFromGidOrder(ck.particles, solver.particles());
         solver.restoreCounters(ck.counters);
+        try
+        {
+            solver.restoreState(ck.solver);
+        }
+        catch (std::exception const& e)
+        {
+            throw std::runtime_error("checkpoint '" + restartFile + "': " + e.what());
+        }
         e0 = ck.extras.count("initial_energy") ? ck.extras.at("initial_energy") : e0;
         maxError = ck.extras.count("max_energy_error") ? ck.extras.at("max_energy_error") : 0.0;
-        log << fmt::format("restart from {} (step {}, t = {:.6g} s)\n", restartFile,
-                           ck.counters.step, ck.counters.time);
+        say(log, fmt::format("restart from {} (step {}, t = {:.6g} s)\n", restartFile,
+                             ck.counters.step, ck.counters.time));
     }
+
+    NewFolderGuard folderGuard(dir);
+    if (continueInPlace)
+    {
+        // Checkpoints after the restart step belong to the abandoned continuation: the rerun
+        // writes them again (and the rotation must not keep them instead of the new ones).
+        for (auto const& e : fs::directory_iterator(dir))
+        {
+            std::string const name = e.path().filename().string();
+            if (name.rfind("checkpoint_", 0) == 0 && writtenByTlsph(name) &&
+                name > checkpointName(solver.stepCount()))
+            {
+                fs::remove(e.path());
+                say(log, "restart: removed " + e.path().string() + " (after the restart step)\n");
+            }
+        }
+    }
+    else
+        for (auto const& f : prepareOutputDirectory(dir, options.overwrite))
+            say(log, fmt::format("note: '{}' in the output folder was not written by tlsph and "
+                                 "stays\n",
+                                 f));
 
     ParticleOutput frames(dir, c.output.fields);
     std::string const header = csvHeader(c);
     std::string const tsPath = (fs::path(dir) / timeseriesFile).string();
     if (continueInPlace)
-    {
         frames.adoptExisting(solver.stepCount());
-        if (fs::exists(tsPath))
-            truncateTimeSeries(tsPath, header, solver.stepCount());
-        else
-            std::ofstream(tsPath) << header << "\n";
-    }
-    else
-        std::ofstream(tsPath) << header << "\n";
-    std::ofstream ts(tsPath, std::ios::app);
+    TimeSeriesFile ts = continueInPlace ? TimeSeriesFile::resume(tsPath, header, solver.stepCount())
+                                        : TimeSeriesFile::create(tsPath, header);
 
     // Probe metadata for the plots.
     {
@@ -373,7 +545,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
             }
             pj.push_back(j);
         }
-        std::ofstream(fs::path(dir) / "probes.json") << pj.dump(2) << "\n";
+        writeFileAtomically((fs::path(dir) / "probes.json").string(), pj.dump(2) + "\n");
     }
 
     auto writeRow = [&]()
@@ -382,28 +554,32 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         auto const m = solver.momentum();
         double const err = energyError(e, e0);
         maxError = std::max(maxError, err);
-        ts << fmt::format(
+        std::string row = fmt::format(
             "{},{:.12g},{:.6g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.6g}",
             solver.stepCount(), solver.time(), solver.lastDt(), e.kinetic, e.internal, e.viscous,
             e.hourglass, e.contact, e.friction, e.external, e.total(), err);
         for (int d = 0; d < 3; ++d)
-            ts << fmt::format(",{:.12g}", m.linear[d]);
+            row += fmt::format(",{:.12g}", m.linear[d]);
         for (int d = 0; d < 3; ++d)
-            ts << fmt::format(",{:.12g}", m.angular[d]);
+            row += fmt::format(",{:.12g}", m.angular[d]);
         for (double v : probes.read(solver))
-            ts << fmt::format(",{:.12g}", v);
-        ts << "\n";
+            row += fmt::format(",{:.12g}", v);
+        ts.append(row);
         return err;
     };
+    std::string lastCheckpoint;
     auto writeCheckpointNow = [&]()
     {
         ts.flush();
         Checkpoint ck;
         ck.particles = hostCopyInGidOrder(solver.particles());
         ck.counters = solver.counters();
+        ck.solver = solver.state();
         ck.extras = {{"initial_energy", e0}, {"max_energy_error", maxError}};
         ck.caseFile = fs::absolute(c.file).string();
-        writeCheckpoint((fs::path(dir) / checkpointName(solver.stepCount())).string(), ck);
+        ck.physics = physics;
+        lastCheckpoint = (fs::path(dir) / checkpointName(solver.stepCount())).string();
+        writeCheckpoint(lastCheckpoint, ck);
         pruneCheckpoints(dir, c.checkpoint.keep);
     };
     auto writeFrame = [&]()
@@ -421,9 +597,11 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         writeFrame();
         lastFrameStep = 0;
     }
+    ts.flush();
+    folderGuard.keep();
 
-    log << fmt::format("{}: {} bod{}, {} particles, {}D; output in {}\n", c.file, c.bodies.size(),
-                       c.bodies.size() == 1 ? "y" : "ies", n, c.dim, dir);
+    say(log, fmt::format("{}: {} bod{}, {} particles, {}D; output in {}\n", c.file, c.bodies.size(),
+                         c.bodies.size() == 1 ? "y" : "ies", n, c.dim, dir));
 
     bool const terminal = options.progress && isatty(fileno(stdout)) && options.log == nullptr;
     Kokkos::Timer wall;
@@ -455,13 +633,14 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         }
         else if (force || frac >= nextLogFraction || el - lastPrint > 30.0)
         {
-            log << line << "\n";
+            say(log, line + "\n");
             lastPrint = el;
             while (nextLogFraction <= frac)
                 nextLogFraction += 0.1;
         }
     };
 
+    SignalGuard signals;
     RunSummary summary;
     summary.status = "finished";
     while (solver.time() < c.endTime && solver.stepCount() < c.maxSteps)
@@ -520,16 +699,30 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         if (c.checkpoint.interval > 0 && step % c.checkpoint.interval == 0)
             writeCheckpointNow();
         progress(false);
+        if (signals.received() != 0)
+        {
+            int const sig = signals.received();
+            summary.status = "interrupted";
+            summary.exitCode = 128 + sig;
+            summary.message = fmt::format("interrupted by {} at step {} (t = {:.6g} s)",
+                                          sig == SIGINT ? "SIGINT" : "SIGTERM", step,
+                                          solver.time());
+            break;
+        }
     }
     if (summary.status != "unstable")
     {
-        if (solver.time() < c.endTime)
+        if (summary.status == "finished" && solver.time() < c.endTime)
             summary.status = "max_steps";
         if (lastRowStep != solver.stepCount())
             lastErr = writeRow();
         if (lastFrameStep != solver.stepCount())
             writeFrame();
-        writeCheckpointNow();
+        if (lastCheckpoint != (fs::path(dir) / checkpointName(solver.stepCount())).string())
+            writeCheckpointNow();
+        if (summary.status == "interrupted")
+            summary.message += fmt::format("; wrote {}; resume with: tlsph run {} --restart {}",
+                                           lastCheckpoint, c.file, dir);
     }
     ts.flush();
     progress(true);
@@ -579,15 +772,15 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     j["timers_s"] = {{"neighbors", tm.neighbors}, {"kinematics", tm.kinematics},
                      {"stress", tm.stress},       {"force", tm.force},
                      {"integrate", tm.integrate}, {"timestep", tm.timestep}};
-    std::ofstream(fs::path(dir) / "summary.json") << j.dump(2) << "\n";
+    writeFileAtomically((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
 
-    log << fmt::format(
+    say(log, fmt::format(
         "{}: {} steps ({} this run) to t = {:.6g} s in {} ({:.3g} particle-steps/s), energy error "
         "{:.2e} (max {:.2e})\n",
         summary.status, summary.steps, summary.stepsThisRun, summary.finalTime, human(elapsed),
-        summary.particleStepsPerSecond, summary.energyError, summary.maxEnergyError);
-    if (c.output.plot && options.plot)
-        log << plotTimeSeries(dir) << "\n";
+        summary.particleStepsPerSecond, summary.energyError, summary.maxEnergyError));
+    if (c.output.plot && options.plot && summary.status != "interrupted")
+        say(log, plotTimeSeries(dir) + "\n");
     return summary;
 }
 
@@ -622,6 +815,7 @@ std::string checkDynamicsCase(CaseNode const& root)
             constrained[b]);
     }
     CaseSolver solver(pb.build<DeviceMemory>(), bodyModels(c), solverSettings(c));
+    checkInitialTimeStep(c, solver);
     auto offsets =
         Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), solver.referenceList().offsets);
     long const n = solver.particles().numOwned;

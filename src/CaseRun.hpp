@@ -5,6 +5,7 @@
 
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace tlsph
 {
@@ -22,9 +23,9 @@ struct RunOptions
 
 struct RunSummary
 {
-    std::string status;  // finished, max_steps, unstable, aborted
-    std::string message; // one line for unstable runs
-    int exitCode = 0;    // 0 finished / max_steps, 2 unstable
+    std::string status;  // finished, max_steps, unstable, interrupted, aborted
+    std::string message; // one line for unstable and interrupted runs
+    int exitCode = 0;    // 0 finished / max_steps, 2 unstable, 128 + signal interrupted
     long particles = 0, steps = 0, stepsThisRun = 0;
     double finalTime = 0.0, wallTime = 0.0, particleStepsPerSecond = 0.0;
     double energyError = 0.0, maxEnergyError = 0.0;
@@ -36,6 +37,12 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options);
 // estimated steps, run time and memory) without running it.
 std::string checkDynamicsCase(CaseNode const& root);
 
-// Prepares an output folder: an existing, non-empty one needs `overwrite`.
-void prepareOutputDirectory(std::string const& dir, bool overwrite);
+// Refuses an output folder that exists and is not empty unless `overwrite` (nothing is created).
+void checkOutputDirectory(std::string const& dir, bool overwrite);
+// Creates the output folder; with `overwrite`, first removes the files an earlier tlsph run wrote
+// there (checkpoints, frames, index, time series, summary, plots). Other files stay: their names
+// are returned, so that the user can be told.
+std::vector<std::string> prepareOutputDirectory(std::string const& dir, bool overwrite);
+// Whether a file name is one tlsph writes into an output folder.
+bool writtenByTlsph(std::string const& name);
 } // namespace tlsph

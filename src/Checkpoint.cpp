@@ -1,11 +1,15 @@
 #include "Checkpoint.hpp"
 
+#include "Checksum.hpp"
 #include "OutputHdf5.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <type_traits>
 
@@ -18,7 +22,8 @@ namespace fs = std::filesystem;
 
 namespace
 {
-int const formatVersion = 1;
+// 2: solver state (pair mask, hourglass force, contact), checksums and the physics fingerprint.
+int const formatVersion = 2;
 
 template <class View>
 std::vector<std::size_t> viewDims(View const& v)
@@ -32,11 +37,115 @@ std::vector<std::size_t> viewDims(View const& v)
 void syncFile(std::string const& path)
 {
     int const fd = ::open(path.c_str(), O_RDONLY);
-    if (fd >= 0)
+    if (fd < 0 || ::fsync(fd) != 0)
     {
-        ::fsync(fd);
-        ::close(fd);
+        int const err = errno;
+        if (fd >= 0)
+            ::close(fd);
+        throw std::runtime_error("could not flush '" + path + "' to disk: " + std::strerror(err));
     }
+    ::close(fd);
+}
+
+template <class T>
+std::string checksumOf(T const* data, std::size_t count)
+{
+    Fnv1a f;
+    f.add(data, count * sizeof(T));
+    return f.hex();
+}
+
+std::size_t product(std::vector<std::size_t> const& d)
+{
+    std::size_t n = 1;
+    for (auto k : d)
+        n *= k;
+    return n;
+}
+
+template <class T>
+void writeChecked(Hdf5File& f, std::string const& name, T const* data,
+                  std::vector<std::size_t> const& dims)
+{
+    f.write(name, data, dims);
+    f.attribute("checksum_" + name, checksumOf(data, product(dims)));
+}
+
+template <class T>
+void readChecked(Hdf5File const& f, std::string const& name, T* data,
+                 std::vector<std::size_t> const& dims)
+{
+    if (!f.hasDataset(name))
+        throw std::runtime_error("checkpoint '" + f.path() + "': no dataset '" + name + "'");
+    if (f.dims(name) != dims)
+        throw std::runtime_error("checkpoint '" + f.path() + "': dataset '" + name +
+                                 "' has the wrong shape");
+    f.read(name, data, product(dims));
+    if (checksumOf(data, product(dims)) != f.stringAttribute("checksum_" + name))
+        throw std::runtime_error("checkpoint '" + f.path() + "': dataset '" + name +
+                                 "' does not match its checksum (the file is damaged)");
+}
+
+// The checksum of every scalar the file holds beside the datasets.
+std::string scalarChecksum(Checkpoint const& c)
+{
+    Fnv1a f;
+    f.add(long(c.particles.dim));
+    f.add(long(c.particles.numOwned));
+    f.add(c.caseFile);
+    f.add(c.physics);
+    f.add(c.counters.time);
+    f.add(c.counters.dt);
+    f.add(c.counters.firstDt);
+    f.add(c.counters.step);
+    f.add(c.counters.hourglassWork);
+    f.add(c.counters.externalWork);
+    f.add(c.solver.brokenPairs);
+    f.add(c.solver.frictionWork);
+    f.add(long(c.solver.contactSearched));
+    for (auto const& [k, v] : c.extras)
+    {
+        f.add(k);
+        f.add(v);
+    }
+    for (auto const& field : c.solver.fields)
+    {
+        f.add(field.name);
+        f.add(long(field.components));
+    }
+    return f.hex();
+}
+
+void checkScalars(std::string const& path, Checkpoint const& c)
+{
+    auto bad = [&](std::string const& what, double v)
+    {
+        throw std::runtime_error("checkpoint '" + path + "': " + what + " is " +
+                                 fmt::format("{}", v) + " (the file is damaged or not from a run)");
+    };
+    auto const& k = c.counters;
+    if (!(std::isfinite(k.time) && k.time >= 0.0))
+        bad("the time", k.time);
+    if (!(std::isfinite(k.dt) && k.dt >= 0.0))
+        bad("the time step", k.dt);
+    if (!(std::isfinite(k.firstDt) && k.firstDt >= 0.0))
+        bad("the first time step", k.firstDt);
+    if (k.step < 0)
+        bad("the step", double(k.step));
+    if (k.step > 0 && !(k.dt > 0.0 && k.time > 0.0))
+        bad(k.dt > 0.0 ? "the time after a step" : "the time step after a step",
+            k.dt > 0.0 ? k.time : k.dt);
+    if (!std::isfinite(k.hourglassWork))
+        bad("the hourglass work", k.hourglassWork);
+    if (!std::isfinite(k.externalWork))
+        bad("the external work", k.externalWork);
+    if (!std::isfinite(c.solver.frictionWork))
+        bad("the friction work", c.solver.frictionWork);
+    if (c.solver.brokenPairs < 0)
+        bad("the broken-pair count", double(c.solver.brokenPairs));
+    for (auto const& [name, v] : c.extras)
+        if (!std::isfinite(v))
+            bad("'" + name + "'", v);
 }
 } // namespace
 
@@ -48,6 +157,7 @@ std::string checkpointName(long step)
 void writeCheckpoint(std::string const& path, Checkpoint const& c)
 {
     std::string const tmp = path + ".tmp";
+    try
     {
         auto f = Hdf5File::create(tmp);
         f.attribute("format", std::string("tlsph checkpoint"));
@@ -56,12 +166,16 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c)
         f.attribute("dimension", long(c.particles.dim));
         f.attribute("particles", long(c.particles.numOwned));
         f.attribute("case_file", c.caseFile);
+        f.attribute("case_physics", c.physics);
         f.attribute("time", c.counters.time);
         f.attribute("dt", c.counters.dt);
         f.attribute("first_dt", c.counters.firstDt);
         f.attribute("step", c.counters.step);
         f.attribute("hourglass_work", c.counters.hourglassWork);
         f.attribute("external_work", c.counters.externalWork);
+        f.attribute("broken_pairs", c.solver.brokenPairs);
+        f.attribute("friction_work", c.solver.frictionWork);
+        f.attribute("contact_searched", long(c.solver.contactSearched));
         std::string names;
         for (auto const& [k, v] : c.extras)
         {
@@ -77,18 +191,63 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c)
                 // Host views are contiguous in LayoutRight: rows of 1, 3 or 9 values.
                 static_assert(std::is_same_v<typename std::decay_t<decltype(view)>::array_layout,
                                              Kokkos::LayoutRight>);
-                f.write(name, view.data(), viewDims(view));
+                writeChecked(f, name, view.data(), viewDims(view));
             });
+        std::string fields;
+        for (auto const& field : c.solver.fields)
+        {
+            std::size_t const n = std::size_t(c.particles.numOwned);
+            if (field.values.size() != n * std::size_t(field.components))
+                throw std::runtime_error("solver field '" + field.name + "' has the wrong size");
+            writeChecked(f, "solver_" + field.name, field.values.data(),
+                         {n, std::size_t(field.components)});
+            fields += (fields.empty() ? "" : ",") + field.name;
+        }
+        f.attribute("solver_fields", fields);
+        f.attribute("pair_list", long(!c.solver.rowLength.empty()));
+        if (!c.solver.rowLength.empty())
+        {
+            std::vector<std::int64_t> const rows(c.solver.rowLength.begin(), c.solver.rowLength.end());
+            writeChecked(f, "pair_row_length", rows.data(), {rows.size()});
+            std::vector<int> const mask(c.solver.pairMask.begin(), c.solver.pairMask.end());
+            writeChecked(f, "pair_mask", mask.data(), {mask.size()});
+        }
+        f.attribute("checksum_scalars", scalarChecksum(c));
         f.attribute("complete", long(1)); // written last
         f.close();
+        syncFile(tmp);
     }
-    syncFile(tmp);
+    catch (std::exception const& e)
+    {
+        std::error_code ignored;
+        fs::remove(tmp, ignored);
+        throw std::runtime_error("could not write checkpoint '" + path + "': " + e.what());
+    }
     std::error_code ec;
     fs::rename(tmp, path, ec);
     if (ec)
+    {
+        fs::remove(tmp, ec);
         throw std::runtime_error("could not rename checkpoint '" + tmp + "' to '" + path +
                                  "': " + ec.message());
+    }
 }
+
+namespace
+{
+std::vector<std::string> splitNames(std::string const& names)
+{
+    std::vector<std::string> out;
+    std::size_t pos = 0;
+    while (pos < names.size())
+    {
+        auto const end = std::min(names.find(',', pos), names.size());
+        out.push_back(names.substr(pos, end - pos));
+        pos = end + 1;
+    }
+    return out;
+}
+} // namespace
 
 Checkpoint readCheckpoint(std::string const& path)
 {
@@ -99,37 +258,60 @@ Checkpoint readCheckpoint(std::string const& path)
     if (f.longAttribute("format_version") != formatVersion)
         throw std::runtime_error("checkpoint '" + path + "' has format version " +
                                  std::to_string(f.longAttribute("format_version")) +
-                                 ", this tlsph reads " + std::to_string(formatVersion));
+                                 ", this tlsph reads " + std::to_string(formatVersion) +
+                                 " (older files lack the solver state a bitwise restart needs)");
     if (f.longAttribute("complete") != 1)
         throw std::runtime_error("checkpoint '" + path + "' is incomplete");
     int const dim = int(f.longAttribute("dimension"));
     long const n = f.longAttribute("particles");
+    if (dim < 1 || dim > 3 || n < 1)
+        throw std::runtime_error("checkpoint '" + path + "' has " + std::to_string(n) +
+                                 " particles in " + std::to_string(dim) + "D");
     c.caseFile = f.stringAttribute("case_file");
+    c.physics = f.stringAttribute("case_physics");
     c.counters.time = f.doubleAttribute("time");
     c.counters.dt = f.doubleAttribute("dt");
     c.counters.firstDt = f.doubleAttribute("first_dt");
     c.counters.step = f.longAttribute("step");
     c.counters.hourglassWork = f.doubleAttribute("hourglass_work");
     c.counters.externalWork = f.doubleAttribute("external_work");
-    std::string const names = f.stringAttribute("extras");
-    std::size_t pos = 0;
-    while (pos < names.size())
-    {
-        auto const end = std::min(names.find(',', pos), names.size());
-        std::string const k = names.substr(pos, end - pos);
+    c.solver.brokenPairs = f.longAttribute("broken_pairs");
+    c.solver.frictionWork = f.doubleAttribute("friction_work");
+    c.solver.contactSearched = f.longAttribute("contact_searched") != 0;
+    for (auto const& k : splitNames(f.stringAttribute("extras")))
         c.extras[k] = f.doubleAttribute("extra_" + k);
-        pos = end + 1;
-    }
     c.particles = HostParticles(dim, LocalIndex(n));
-    forEachParticleField(c.particles,
-                         [&](char const* name, auto& view)
-                         {
-                             auto const want = viewDims(view);
-                             if (f.dims(name) != want)
-                                 throw std::runtime_error("checkpoint '" + path + "': dataset '" +
-                                                          name + "' has the wrong shape");
-                             f.read(name, view.data(), view.span());
-                         });
+    forEachParticleField(c.particles, [&](char const* name, auto& view)
+                         { readChecked(f, name, view.data(), viewDims(view)); });
+    for (auto const& name : splitNames(f.stringAttribute("solver_fields")))
+    {
+        std::string const set = "solver_" + name;
+        auto const d = f.hasDataset(set) ? f.dims(set) : std::vector<std::size_t>{};
+        if (d.size() != 2)
+            throw std::runtime_error("checkpoint '" + path + "': dataset '" + set +
+                                     "' is missing or not a table");
+        SolverState::Field field;
+        field.name = name;
+        field.components = int(d[1]);
+        field.values.resize(d[0] * d[1]);
+        readChecked(f, set, field.values.data(), d);
+        c.solver.fields.push_back(std::move(field));
+    }
+    if (f.longAttribute("pair_list") != 0)
+    {
+        std::vector<std::int64_t> rows(static_cast<std::size_t>(n));
+        readChecked(f, "pair_row_length", rows.data(), {rows.size()});
+        c.solver.rowLength.assign(rows.begin(), rows.end());
+        auto const d = f.dims("pair_mask");
+        std::vector<int> mask(d.empty() ? 0 : d[0]);
+        readChecked(f, "pair_mask", mask.data(), {mask.size()});
+        c.solver.pairMask.assign(mask.begin(), mask.end());
+    }
+    if (scalarChecksum(c) != f.stringAttribute("checksum_scalars"))
+        throw std::runtime_error("checkpoint '" + path +
+                                 "': its scalars (time, step, counters) do not match their "
+                                 "checksum (the file is damaged)");
+    checkScalars(path, c);
     return c;
 }
 

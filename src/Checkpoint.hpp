@@ -1,13 +1,17 @@
 #pragma once
-// Checkpoints: the full particle state (every ParticleSet field, rows in global-id order) and
-// the solver's counters in one HDF5 file, written to "<file>.tmp", flushed to disk and renamed,
-// so that a file with the final name is always complete.
+// Checkpoints: the full state of a run in one HDF5 file - every ParticleSet field (rows in
+// global-id order), the solver's counters and its own state (tlsph/SolverState.hpp: broken pairs,
+// last hourglass force, contact state), the runner's scalars and the case's physics fingerprint
+// (CasePhysics.hpp). Every dataset and the scalars carry a 64-bit FNV-1a checksum, verified on
+// read. Written to "<file>.tmp", flushed to disk and renamed, so that a file with the final
+// name is always complete; a failed write removes the temporary file.
 #include "OutputFields.hpp"
 
 #include <tlsph/Solver.hpp>
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace tlsph
 {
@@ -15,12 +19,15 @@ struct Checkpoint
 {
     HostParticles particles;
     SolverCounters counters;
+    SolverState solver;
     std::map<std::string, double> extras; // the runner's own scalars (energy reference, ...)
     std::string caseFile;
+    std::string physics; // the case's physics fingerprint (CasePhysics.hpp)
 };
 
 void writeCheckpoint(std::string const& path, Checkpoint const& c);
-// Reads and checks a checkpoint; throws std::runtime_error naming the file and what is wrong.
+// Reads and checks a checkpoint (format, completeness, checksums, finite and non-negative time,
+// step and time step); throws std::runtime_error naming the file and what is wrong.
 Checkpoint readCheckpoint(std::string const& path);
 // The newest complete checkpoint_*.h5 in `dir` that reads back ("" if none); ".tmp" files
 // (a write that was interrupted) and damaged files are skipped, and listed in `skipped`.

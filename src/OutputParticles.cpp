@@ -1,5 +1,6 @@
 #include "OutputParticles.hpp"
 
+#include "AtomicFile.hpp"
 #include "OutputHdf5.hpp"
 
 #include <tlsph/SmallMatrix.hpp>
@@ -9,7 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
+#include <sstream>
 
 namespace tlsph
 {
@@ -121,19 +122,32 @@ ParticleOutput::ParticleOutput(std::string directory, std::vector<std::string> f
 void ParticleOutput::write(HostParticles const& p, long step, double time)
 {
     std::string const name = fmt::format("particles_{:09d}.h5", step);
+    std::string const path = (fs::path(dir_) / name).string();
     numParticles_ = p.numOwned;
-    auto f = Hdf5File::create((fs::path(dir_) / name).string());
-    f.attribute("time", time);
-    f.attribute("step", step);
-    f.attribute("dimension", long(p.dim));
-    f.attribute("layout", std::string("rows in global-id order"));
-    std::size_t const n = std::size_t(p.numOwned);
-    f.write("gid", p.gid.data(), {n});
-    f.write("body", p.body.data(), {n});
-    f.write("x", p.x.data(), {n, 3});
-    for (auto const& field : fields_)
-        writeField(f, p, field);
-    f.close();
+    // Written under a temporary name and renamed when complete: a frame with its final name is
+    // always whole, whatever stopped the write.
+    try
+    {
+        auto f = Hdf5File::create(path + ".tmp");
+        f.attribute("time", time);
+        f.attribute("step", step);
+        f.attribute("dimension", long(p.dim));
+        f.attribute("layout", std::string("rows in global-id order"));
+        std::size_t const n = std::size_t(p.numOwned);
+        f.write("gid", p.gid.data(), {n});
+        f.write("body", p.body.data(), {n});
+        f.write("x", p.x.data(), {n, 3});
+        for (auto const& field : fields_)
+            writeField(f, p, field);
+        f.close();
+    }
+    catch (std::exception const& e)
+    {
+        std::error_code ignored;
+        fs::remove(path + ".tmp", ignored);
+        throw IoError("could not write particle frame '" + path + "': " + e.what());
+    }
+    commitFile(path + ".tmp", path);
     frames_.push_back({step, time, name});
     writeIndex();
 }
@@ -145,8 +159,12 @@ void ParticleOutput::adoptExisting(long step)
     for (auto const& e : fs::directory_iterator(dir_))
     {
         std::string const n = e.path().filename().string();
-        if (n.rfind("particles_", 0) == 0 && n.size() > 3 && n.substr(n.size() - 3) == ".h5")
+        if (n.rfind("particles_", 0) != 0)
+            continue;
+        if (n.size() > 3 && n.substr(n.size() - 3) == ".h5")
             names.push_back(n);
+        else if (n.size() > 7 && n.substr(n.size() - 7) == ".h5.tmp")
+            fs::remove(e.path()); // a write that was interrupted
     }
     std::sort(names.begin(), names.end());
     for (auto const& n : names)
@@ -176,9 +194,8 @@ void ParticleOutput::adoptExisting(long step)
 
 void ParticleOutput::writeIndex() const
 {
-    std::string const tmp = (fs::path(dir_) / "particles.xdmf.tmp").string();
+    std::ostringstream x;
     {
-        std::ofstream x(tmp);
         x << "<?xml version=\"1.0\" ?>\n<!DOCTYPE Xdmf SYSTEM \"Xdmf.dtd\" []>\n<Xdmf "
              "Version=\"2.0\">\n"
           << " <Domain>\n  <Grid Name=\"particles\" GridType=\"Collection\" "
@@ -220,9 +237,7 @@ void ParticleOutput::writeIndex() const
             x << "   </Grid>\n";
         }
         x << "  </Grid>\n </Domain>\n</Xdmf>\n";
-        if (!x)
-            throw std::runtime_error("could not write " + tmp);
     }
-    fs::rename(tmp, fs::path(dir_) / "particles.xdmf");
+    writeFileAtomically((fs::path(dir_) / "particles.xdmf").string(), x.str());
 }
 } // namespace tlsph

@@ -33,6 +33,7 @@
 // (pairs in contact or about to be) at the last force computation. eta covers a pair closing by
 // d_c / 4 in one step (relative speed up to about 0.7 c at CFL 0.3).
 #include <tlsph/BodyModel.hpp>
+#include <tlsph/DeterministicSum.hpp>
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/NeighborList.hpp>
 #include <tlsph/ParticleSet.hpp>
@@ -152,6 +153,15 @@ class Contact
     };
     Statistics const& statistics() const { return stats_; }
 
+    // Restart (tlsph/SolverState.hpp): the per-particle state views (owned rows; the search
+    // positions also hold the ghost rows), filled by the caller, then restoreSearch rebuilds the
+    // candidate list at the saved search positions, as the interrupted run had it.
+    Kokkos::View<double* [3], MemorySpace> searchPositions() const { return xSearch_; }
+    Kokkos::View<double*, MemorySpace> potentials() const { return potential_; }
+    Kokkos::View<double*, MemorySpace> springSums() const { return omega2_; }
+    bool searched() const { return built_; }
+    void restoreSearch(Particles const& p, bool searched);
+
     // Public for CUDA lambdas; not part of the user interface.
     void search(Particles const& p);
     bool needsSearch(Particles const& p) const;
@@ -172,6 +182,7 @@ class Contact
     Kokkos::View<double*, MemorySpace> potential_, omega2_, frictionPower_;
     NeighborList<device_type> list_;
     Statistics stats_;
+    DeterministicSum<1, MemorySpace> sum_; // friction work and potential, thread-count independent
 };
 
 namespace Impl
@@ -288,15 +299,23 @@ bool Contact<MemorySpace>::needsSearch(Particles const& p) const
 template <class MemorySpace>
 void Contact<MemorySpace>::search(Particles const& p)
 {
-    execution_space space;
+    Kokkos::deep_copy(execution_space(), xSearch_, p.x);
+    restoreSearch(p, true);
+    ++stats_.searches;
+}
+
+template <class MemorySpace>
+void Contact<MemorySpace>::restoreSearch(Particles const& p, bool searched)
+{
+    built_ = false;
+    if (!active_ || !searched)
+        return;
     SearchOptions so;
     so.dim = dim_;
     so.includeSelf = false;
     so.filter = BodyFilter::OtherBody;
-    list_ = buildNeighborList(space, p.x, radius_, p.body, p.numOwned, p.numTotal(), so);
-    Kokkos::deep_copy(space, xSearch_, p.x);
+    list_ = buildNeighborList(execution_space(), xSearch_, radius_, p.body, p.numOwned, p.numTotal(), so);
     built_ = true;
-    ++stats_.searches;
 }
 
 template <class MemorySpace>
@@ -370,17 +389,14 @@ void Contact<MemorySpace>::apply(Particles const& p, double dt)
     auto mass = p.mass;
     auto frictionPower = frictionPower_;
     int const dim = dim_;
-    double power = 0.0;
-    Kokkos::parallel_reduce(
-        "tlsph::Contact::accelerate", Kokkos::RangePolicy<execution_space>(space, 0, p.numOwned),
-        KOKKOS_LAMBDA(int i, double& s) {
+    auto const power = sum_(
+        "tlsph::Contact::accelerate", p.numOwned, KOKKOS_LAMBDA(long i, double* s) {
             for (int c = 0; c < dim; ++c)
                 a(i, c) += force(i, c) / mass(i);
-            s += frictionPower(i);
-        },
-        power);
+            s[0] += frictionPower(i);
+        });
     if (dt > 0.0)
-        frictionWork_ -= dt * power;
+        frictionWork_ -= dt * power[0];
     ++stats_.updates;
     stats_.forceSeconds += timer.seconds();
 }
@@ -413,11 +429,7 @@ double Contact<MemorySpace>::potentialEnergy() const
     if (!active_)
         return 0.0;
     auto potential = potential_;
-    double sum = 0.0;
-    Kokkos::parallel_reduce(
-        "tlsph::Contact::potentialEnergy",
-        Kokkos::RangePolicy<execution_space>(execution_space(), 0, potential.extent(0)),
-        KOKKOS_LAMBDA(int i, double& s) { s += potential(i); }, sum);
-    return sum;
+    return sum_("tlsph::Contact::potentialEnergy", long(potential.extent(0)),
+                KOKKOS_LAMBDA(long i, double* s) { s[0] += potential(i); })[0];
 }
 } // namespace tlsph

@@ -67,6 +67,26 @@ ParticleSet<MemorySpace> addMirrorGhosts(ParticleSet<MemorySpace> const& p,
                                          std::vector<SymmetryPlane> const& planes, double range,
                                          MirrorGhosts<MemorySpace>& ghosts);
 
+// Mirrors the source rows of a position view (numOwned + numGhost rows) into its ghost rows.
+template <class MemorySpace, class PositionView>
+void refreshGhostPositions(MirrorGhosts<MemorySpace> const& ghosts, PositionView const& x)
+{
+    if (ghosts.empty())
+        return;
+    using exec = typename MemorySpace::execution_space;
+    int const n = ghosts.numOwned;
+    auto source = ghosts.source;
+    auto refl = ghosts.reflection;
+    auto centre = ghosts.centre;
+    Kokkos::parallel_for(
+        "tlsph::MirrorGhosts::refreshPositions", Kokkos::RangePolicy<exec>(0, ghosts.numGhost),
+        KOKKOS_LAMBDA(int k) {
+            int const s = source(k), g = n + k, m = refl(k);
+            for (int a = 0; a < 3; ++a)
+                x(g, a) = Impl::mirrorCoordinate(m, a, centre(k, a), x(s, a));
+        });
+}
+
 // Copies positions, displacements and velocities of the sources into the ghosts.
 template <class MemorySpace>
 void refreshGhostMotion(MirrorGhosts<MemorySpace> const& ghosts, ParticleSet<MemorySpace> const& p)

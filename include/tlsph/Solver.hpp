@@ -16,10 +16,12 @@
 #include <tlsph/BodyModel.hpp>
 #include <tlsph/Contact.hpp>
 #include <tlsph/CorrectedGradient.hpp>
+#include <tlsph/DeterministicSum.hpp>
 #include <tlsph/MirrorGhosts.hpp>
 #include <tlsph/NeighborList.hpp>
 #include <tlsph/ParticleSet.hpp>
 #include <tlsph/SmallMatrix.hpp>
+#include <tlsph/SolverState.hpp>
 #include <tlsph/StepStatus.hpp>
 
 #include <Kokkos_Core.hpp>
@@ -119,6 +121,14 @@ class Solver
         externalWork_ = c.externalWork;
     }
 
+    // Everything else a restart needs (tlsph/SolverState.hpp), owned rows in global-id order.
+    SolverState state() const;
+    // Restart: after the particle fields (same case, same particle order) and the counters,
+    // restores the broken pairs (and recomputes the corrected gradients of their rows), the last
+    // hourglass force and the contact state; refreshes the mirror particles. Throws
+    // std::runtime_error naming what does not fit this solver.
+    void restoreState(SolverState const& s);
+
     // Per-pair mask of the reference list (1 intact, 0 broken) and the count of broken pairs.
     Kokkos::View<int*, MemorySpace> pairMask() const { return pairMask_; }
     long brokenPairs() const { return brokenPairs_; }
@@ -126,6 +136,8 @@ class Solver
     EnergyBalance energy() const;
     MomentumBalance momentum() const;
     double stableTimeStep() const;
+    // The owned particle that set the CFL step of the last stableTimeStep() (-1 before any).
+    int timeStepParticle() const { return timeStepParticle_; }
 
     // Prescribes x = A X + b for every particle (v = 0) and updates F, stress and forces from it
     // (used by patch tests).
@@ -189,7 +201,12 @@ class Solver
     double externalWork_ = 0.0;
     Timers timers_;
     Contact<MemorySpace> contact_;
+    // Sums of energies, works and momenta, independent of the thread count.
+    DeterministicSum<1, MemorySpace> sum1_;
+    DeterministicSum<3, MemorySpace> sum3_;
+    DeterministicSum<6, MemorySpace> sum6_;
 };
 } // namespace tlsph
 
 #include <tlsph/impl/Solver_impl.hpp>
+#include <tlsph/impl/SolverState_impl.hpp>

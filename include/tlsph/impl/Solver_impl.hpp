@@ -586,17 +586,14 @@ template <class MemorySpace>
 void Solver<MemorySpace>::kick(double dt, double t)
 {
     Impl::PhaseTimer<execution_space> timer(timers_.integrate);
-    execution_space space;
     auto v = p_.v;
     auto a = p_.a;
     auto mass = p_.mass;
     auto constraint = p_.constraint;
     auto pv = p_.prescribedV;
     double const ramp = settings_.rampTime > 0.0 ? (t < settings_.rampTime ? t / settings_.rampTime : 1.0) : 1.0;
-    double injected = 0.0;
-    Kokkos::parallel_reduce(
-        "tlsph::Solver::kick", Kokkos::RangePolicy<execution_space>(space, 0, p_.numOwned),
-        KOKKOS_LAMBDA(int i, double& work) {
+    auto const injected = sum1_(
+        "tlsph::Solver::kick", p_.numOwned, KOKKOS_LAMBDA(long i, double* work) {
             int const mask = constraint(i);
             for (int c = 0; c < 3; ++c)
             {
@@ -608,7 +605,7 @@ void Solver<MemorySpace>::kick(double dt, double t)
                     // which moves at the prescribed velocity: f_c . v dt. (The kinetic-energy jump
                     // 0.5 m (target^2 - free^2) would miss the (dt a)^2 part: 4.8% of the energy
                     // put into a bar by a piston.)
-                    work += mass(i) * (target - free) * target;
+                    work[0] += mass(i) * (target - free) * target;
                     v(i, c) = target;
                 }
                 else
@@ -616,16 +613,14 @@ void Solver<MemorySpace>::kick(double dt, double t)
                     v(i, c) = free;
                 }
             }
-        },
-        injected);
-    externalWork_ += injected;
+        });
+    externalWork_ += injected[0];
 }
 
 template <class MemorySpace>
 void Solver<MemorySpace>::drift(double dt)
 {
     Impl::PhaseTimer<execution_space> timer(timers_.integrate);
-    execution_space space;
     auto v = p_.v;
     auto x = p_.x;
     auto X = p_.X;
@@ -633,19 +628,16 @@ void Solver<MemorySpace>::drift(double dt)
     auto mass = p_.mass;
     int const dim = settings_.dim;
     double const bf[3] = {settings_.bodyForce[0], settings_.bodyForce[1], settings_.bodyForce[2]};
-    double work = 0.0;
-    Kokkos::parallel_reduce(
-        "tlsph::Solver::drift", Kokkos::RangePolicy<execution_space>(space, 0, p_.numOwned),
-        KOKKOS_LAMBDA(int i, double& wsum) {
+    auto const work = sum1_(
+        "tlsph::Solver::drift", p_.numOwned, KOKKOS_LAMBDA(long i, double* wsum) {
             for (int c = 0; c < dim; ++c)
             {
                 x(i, c) += dt * v(i, c);
                 u(i, c) = x(i, c) - X(i, c);
-                wsum += dt * mass(i) * bf[c] * v(i, c);
+                wsum[0] += dt * mass(i) * bf[c] * v(i, c);
             }
-        },
-        work);
-    externalWork_ += work;
+        });
+    externalWork_ += work[0];
 }
 
 template <class MemorySpace>
@@ -801,7 +793,7 @@ StepStatus Solver<MemorySpace>::step()
     double const floor = settings_.dtFloor > 0.0 ? settings_.dtFloor : 1e-6 * firstDt_;
     status.step = step_;
     status.time = time_;
-    if (!(dt >= floor))
+    if (!(dt > 0.0) || !(dt >= floor))
     {
         status.code = math::isfinite(dt) && dt > 0.0 ? StepStatus::TimeStepCollapse : StepStatus::NotFinite;
         status.value = dt;
@@ -847,12 +839,11 @@ StepStatus Solver<MemorySpace>::step()
     contact_.apply(p_, dt); // contact between bodies: adds its accelerations
     kick(0.5 * dt, time_ + dt);
     {
-        double power = 0.0;
         auto hg = hourglassPower_;
-        Kokkos::parallel_reduce(
-            "tlsph::Solver::hourglassWork", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned),
-            KOKKOS_LAMBDA(int i, double& s) { s += hg(i); }, power);
-        hourglassWork_ -= dt * power;
+        auto const power = sum1_(
+            "tlsph::Solver::hourglassWork", p_.numOwned,
+            KOKKOS_LAMBDA(long i, double* s) { s[0] += hg(i); });
+        hourglassWork_ -= dt * power[0];
     }
     time_ += dt;
     ++step_;
@@ -883,19 +874,16 @@ EnergyBalance Solver<MemorySpace>::energy() const
     auto mass = p_.mass;
     auto e = p_.energy;
     auto vw = p_.viscousWork;
-    double ke = 0.0, ie = 0.0, visc = 0.0;
-    Kokkos::parallel_reduce(
-        "tlsph::Solver::energy", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned),
-        KOKKOS_LAMBDA(int i, double& k, double& in, double& vs) {
-            k += 0.5 * mass(i) * (v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1) + v(i, 2) * v(i, 2));
-            in += mass(i) * e(i);
-            vs += vw(i);
-        },
-        ke, ie, visc);
+    auto const sums = sum3_(
+        "tlsph::Solver::energy", p_.numOwned, KOKKOS_LAMBDA(long i, double* s) {
+            s[0] += 0.5 * mass(i) * (v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1) + v(i, 2) * v(i, 2));
+            s[1] += mass(i) * e(i);
+            s[2] += vw(i);
+        });
     EnergyBalance b;
-    b.kinetic = ke;
-    b.internal = ie;
-    b.viscous = visc;
+    b.kinetic = sums[0];
+    b.internal = sums[1];
+    b.viscous = sums[2];
     b.hourglass = hourglassWork_;
     b.external = externalWork_;
     b.contact = contact_.potentialEnergy();
@@ -910,25 +898,21 @@ MomentumBalance Solver<MemorySpace>::momentum() const
     auto x = p_.x;
     auto mass = p_.mass;
     MomentumBalance m;
-    double l0 = 0, l1 = 0, l2 = 0, a0 = 0, a1 = 0, a2 = 0;
-    Kokkos::parallel_reduce(
-        "tlsph::Solver::momentum", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned),
-        KOKKOS_LAMBDA(int i, double& p0, double& p1, double& p2, double& q0, double& q1, double& q2) {
+    auto const sums = sum6_(
+        "tlsph::Solver::momentum", p_.numOwned, KOKKOS_LAMBDA(long i, double* s) {
             double const mi = mass(i);
-            p0 += mi * v(i, 0);
-            p1 += mi * v(i, 1);
-            p2 += mi * v(i, 2);
-            q0 += mi * (x(i, 1) * v(i, 2) - x(i, 2) * v(i, 1));
-            q1 += mi * (x(i, 2) * v(i, 0) - x(i, 0) * v(i, 2));
-            q2 += mi * (x(i, 0) * v(i, 1) - x(i, 1) * v(i, 0));
-        },
-        l0, l1, l2, a0, a1, a2);
-    m.linear[0] = l0;
-    m.linear[1] = l1;
-    m.linear[2] = l2;
-    m.angular[0] = a0;
-    m.angular[1] = a1;
-    m.angular[2] = a2;
+            s[0] += mi * v(i, 0);
+            s[1] += mi * v(i, 1);
+            s[2] += mi * v(i, 2);
+            s[3] += mi * (x(i, 1) * v(i, 2) - x(i, 2) * v(i, 1));
+            s[4] += mi * (x(i, 2) * v(i, 0) - x(i, 0) * v(i, 2));
+            s[5] += mi * (x(i, 0) * v(i, 1) - x(i, 1) * v(i, 0));
+        });
+    for (int d = 0; d < 3; ++d)
+    {
+        m.linear[d] = sums[d];
+        m.angular[d] = sums[3 + d];
+    }
     return m;
 }
 } // namespace tlsph

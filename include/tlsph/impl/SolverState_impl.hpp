@@ -1,0 +1,205 @@
+#pragma once
+// tlsph::Solver::state and restoreState (included by tlsph/Solver.hpp): the solver's own state
+// for checkpoints, gathered on the host in global-id order.
+#include <tlsph/Solver.hpp>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tlsph
+{
+namespace Impl
+{
+template <class View>
+constexpr int componentsOf(View const& v)
+{
+    if constexpr (int(View::rank) == 1)
+        return 1;
+    else
+        return int(v.extent(1));
+}
+
+// The first n rows of a rank-1 or rank-2 view, on the host, rows in global-id order.
+template <class View, class GidHost>
+SolverState::Field gatherInGidOrder(std::string const& name, View const& v, GidHost const& gid,
+                                    std::size_t n)
+{
+    auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    SolverState::Field f;
+    f.name = name;
+    f.components = componentsOf(v);
+    f.values.resize(n * std::size_t(f.components));
+    for (std::size_t k = 0; k < n; ++k)
+    {
+        std::size_t const row = std::size_t(gid(k)) * std::size_t(f.components);
+        if constexpr (int(View::rank) == 1)
+            f.values[row] = m(k);
+        else
+            for (int c = 0; c < f.components; ++c)
+                f.values[row + std::size_t(c)] = m(k, c);
+    }
+    return f;
+}
+
+// The inverse: fills the first n rows of v from f (rows past n keep their contents).
+template <class View, class GidHost>
+void scatterFromGidOrder(SolverState::Field const& f, View const& v, GidHost const& gid,
+                         std::size_t n)
+{
+    int const comps = componentsOf(v);
+    if (f.components != comps || f.values.size() != n * std::size_t(comps))
+        throw std::runtime_error("solver field '" + f.name + "' holds " +
+                                 std::to_string(f.values.size()) + " values in rows of " +
+                                 std::to_string(f.components) + ", this case needs " +
+                                 std::to_string(n) + " rows of " + std::to_string(comps));
+    auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
+    for (std::size_t k = 0; k < n; ++k)
+    {
+        std::size_t const row = std::size_t(gid(k)) * std::size_t(comps);
+        if constexpr (int(View::rank) == 1)
+            m(k) = f.values[row];
+        else
+            for (int c = 0; c < comps; ++c)
+                m(k, c) = f.values[row + std::size_t(c)];
+    }
+    Kokkos::deep_copy(v, m);
+}
+} // namespace Impl
+
+template <class MemorySpace>
+SolverState Solver<MemorySpace>::state() const
+{
+    std::size_t const n = std::size_t(p_.numOwned);
+    auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
+    SolverState s;
+    s.fields.push_back(Impl::gatherInGidOrder("hourglass_force", hourglassForce_, gid, n));
+    if (contact_.active())
+    {
+        s.fields.push_back(Impl::gatherInGidOrder("contact_force", contact_.forces(), gid, n));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_potential", contact_.potentials(), gid, n));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_spring_sum", contact_.springSums(), gid, n));
+        s.fields.push_back(
+            Impl::gatherInGidOrder("contact_search_position", contact_.searchPositions(), gid, n));
+        s.contactSearched = contact_.searched();
+        s.frictionWork = contact_.frictionWork();
+    }
+    s.brokenPairs = brokenPairs_;
+    if (!anyUpdatedLagrangian_) // UL lists are searched again every step: no mask to keep
+    {
+        auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.offsets);
+        auto mask = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pairMask_);
+        s.rowLength.assign(n, 0);
+        for (std::size_t k = 0; k < n; ++k)
+            s.rowLength[std::size_t(gid(k))] = long(offsets(k + 1) - offsets(k));
+        std::vector<long> start(n + 1, 0);
+        for (std::size_t g = 0; g < n; ++g)
+            start[g + 1] = start[g] + s.rowLength[g];
+        s.pairMask.assign(std::size_t(start[n]), 1);
+        for (std::size_t k = 0; k < n; ++k)
+        {
+            long const to = start[std::size_t(gid(k))];
+            for (PairIndex p = offsets(k); p < offsets(k + 1); ++p)
+                s.pairMask[std::size_t(to + (p - offsets(k)))] = std::uint8_t(mask(p) != 0);
+        }
+    }
+    return s;
+}
+
+template <class MemorySpace>
+void Solver<MemorySpace>::restoreState(SolverState const& s)
+{
+    std::size_t const n = std::size_t(p_.numOwned);
+    auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
+    std::vector<std::string> expected = {"hourglass_force"};
+    if (contact_.active())
+        expected.insert(expected.end(), {"contact_force", "contact_potential", "contact_spring_sum",
+                                         "contact_search_position"});
+    auto field = [&](std::string const& name) -> SolverState::Field const&
+    {
+        for (auto const& f : s.fields)
+            if (f.name == name)
+                return f;
+        throw std::runtime_error("the saved state has no solver field '" + name + "'" +
+                                 (name.rfind("contact", 0) == 0
+                                      ? " (it was written by a run without contact)"
+                                      : ""));
+    };
+    for (auto const& f : s.fields)
+        if (std::find(expected.begin(), expected.end(), f.name) == expected.end())
+            throw std::runtime_error("the saved state has solver field '" + f.name +
+                                     "', which this case does not use" +
+                                     (f.name.rfind("contact", 0) == 0
+                                          ? " (it was written by a run with contact)"
+                                          : ""));
+    Impl::scatterFromGidOrder(field("hourglass_force"), hourglassForce_, gid, n);
+    if (contact_.active())
+    {
+        Impl::scatterFromGidOrder(field("contact_force"), contact_.forces(), gid, n);
+        Impl::scatterFromGidOrder(field("contact_potential"), contact_.potentials(), gid, n);
+        Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, n);
+        Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid, n);
+        refreshGhostPositions(ghosts_, contact_.searchPositions());
+        contact_.setFrictionWork(s.frictionWork);
+        contact_.restoreSearch(p_, s.contactSearched);
+    }
+
+    // Broken pairs: the saved masks, and new C, B and g for every row that lost a pair (a row's
+    // correction depends only on its own intact pairs, so this equals the run's own updates).
+    if (anyUpdatedLagrangian_ != s.rowLength.empty())
+        throw std::runtime_error(anyUpdatedLagrangian_
+                                     ? "the saved state has a reference pair list; this case is "
+                                       "updated Lagrangian"
+                                     : "the saved state has no reference pair list; this case is "
+                                       "total Lagrangian");
+    brokenPairs_ = s.brokenPairs;
+    if (!anyUpdatedLagrangian_)
+    {
+        auto offsets = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), list_.offsets);
+        if (s.rowLength.size() != n)
+            throw std::runtime_error("the saved pair list has " + std::to_string(s.rowLength.size()) +
+                                     " rows, this case " + std::to_string(n));
+        std::vector<long> start(n + 1, 0);
+        for (std::size_t g = 0; g < n; ++g)
+            start[g + 1] = start[g] + s.rowLength[g];
+        if (std::size_t(start[n]) != s.pairMask.size())
+            throw std::runtime_error("the saved pair mask has " + std::to_string(s.pairMask.size()) +
+                                     " entries, its rows " + std::to_string(start[n]));
+        auto mask = Kokkos::create_mirror_view(pairMask_);
+        std::vector<char> selected(n, 0);
+        long broken = 0;
+        for (std::size_t k = 0; k < n; ++k)
+        {
+            long const length = long(offsets(k + 1) - offsets(k));
+            std::size_t const g = std::size_t(gid(k));
+            if (s.rowLength[g] != length)
+                throw std::runtime_error("particle " + std::to_string(g) + " has " +
+                                         std::to_string(s.rowLength[g]) +
+                                         " reference neighbours in the saved state, " +
+                                         std::to_string(length) + " in this case");
+            for (PairIndex p = offsets(k); p < offsets(k + 1); ++p)
+            {
+                int const intact = s.pairMask[std::size_t(start[g] + (p - offsets(k)))] != 0;
+                mask(p) = intact;
+                if (!intact)
+                {
+                    selected[k] = 1;
+                    ++broken;
+                }
+            }
+        }
+        if (broken != s.brokenPairs)
+            throw std::runtime_error("the saved pair mask has " + std::to_string(broken) +
+                                     " broken pairs, the saved count " +
+                                     std::to_string(s.brokenPairs));
+        Kokkos::deep_copy(pairMask_, mask);
+        if (broken > 0)
+        {
+            recomputeGradientRows(selected, p_.X, p_.volume0);
+            fillReverseGradient();
+        }
+    }
+    refreshGhostMotion(ghosts_, p_);
+    refreshGhostStress(ghosts_, p_);
+}
+} // namespace tlsph
