@@ -39,9 +39,9 @@ void writeFileAtomically(std::string const& path, std::string const& contents)
         throwIoError("create", tmp, errno);
     try
     {
-        writeAll(fd, contents.data(), contents.size(), tmp);
+        writeAll(fd, contents.data(), contents.size(), path);
         if (::fsync(fd) != 0)
-            throwIoError("flush", tmp, errno);
+            throwIoError("flush", path, errno);
     }
     catch (...)
     {

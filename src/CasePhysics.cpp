@@ -40,13 +40,19 @@ void flatten(YAML::Node const& n, std::string const& path, std::vector<std::stri
         return;
     if (n.IsMap())
     {
+        // Sorted by key through indices: assigning a YAML::Node (as std::sort would) assigns
+        // the node it refers to, which would rewrite the case's own tree.
         std::vector<std::pair<std::string, YAML::Node>> entries;
         for (auto const& kv : n)
             entries.emplace_back(kv.first.Scalar(), kv.second);
-        std::sort(entries.begin(), entries.end(),
-                  [](auto const& a, auto const& b) { return a.first < b.first; });
-        for (auto const& [k, v] : entries)
-            flatten(v, path.empty() ? k : path + "." + k, lines);
+        std::vector<std::size_t> order(entries.size());
+        for (std::size_t k = 0; k < order.size(); ++k)
+            order[k] = k;
+        std::sort(order.begin(), order.end(),
+                  [&](std::size_t a, std::size_t b) { return entries[a].first < entries[b].first; });
+        for (std::size_t k : order)
+            flatten(entries[k].second,
+                    path.empty() ? entries[k].first : path + "." + entries[k].first, lines);
     }
     else if (n.IsSequence())
     {

@@ -414,6 +414,7 @@ void say(std::ostream& log, std::string const& line)
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 {
     std::ostream& log = options.log ? *options.log : std::cout;
+    SignalGuard signals; // from the start: a signal during the setup stops after the first step
     auto const c = parseDynamicsCase(root);
     auto const pb = buildParticles(c);
 
@@ -640,7 +641,6 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         }
     };
 
-    SignalGuard signals;
     RunSummary summary;
     summary.status = "finished";
     while (solver.time() < c.endTime && solver.stepCount() < c.maxSteps)

@@ -63,7 +63,7 @@ endif()
 if(TLSPH_HOST_TESTS)
   add_executable(tlsph_host_tests ${CMAKE_CURRENT_SOURCE_DIR}/TestMain.cpp ${TLSPH_HOST_TESTS})
   target_include_directories(tlsph_host_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-  target_link_libraries(tlsph_host_tests PRIVATE tlsph GTest::gtest yaml-cpp fmt::fmt)
+  target_link_libraries(tlsph_host_tests PRIVATE tlsph GTest::gtest yaml-cpp fmt::fmt hdf5::hdf5)
   target_compile_definitions(tlsph_host_tests PRIVATE TLSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TLSPH_BINARY_DIR="${PROJECT_BINARY_DIR}" TLSPH_EXE="$<TARGET_FILE:tlsph_app>")
   target_compile_options(tlsph_host_tests PRIVATE ${TLSPH_WARNINGS})

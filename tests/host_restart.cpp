@@ -1,0 +1,585 @@
+// The restart matrix: for each physics the cases use, a reduced case is run uninterrupted, and
+// again interrupted a few steps after the interesting event (first failure, contact with friction
+// under way, ...) and continued from the checkpoint written just after the event. The two runs'
+// final checkpoints must be equal bitwise in every dataset and scalar (particle fields, solver
+// state, counters) and the time series files byte for byte.
+// Beside it: what a restart must refuse (another case, a changed physics key, a damaged or
+// doctored checkpoint), what it may change (end time, output), --overwrite over an earlier run,
+// SIGTERM, a failed write, and a zero time step at t = 0.
+#include "CaseRun.hpp"
+#include "CaseReader.hpp"
+#include "Checkpoint.hpp"
+#include "OutputHdf5.hpp"
+
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <sys/wait.h>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+fs::path testRoot()
+{
+    return fs::path(TLSPH_BINARY_DIR) / "test-output" / "host_restart";
+}
+
+std::string scratch(std::string const& name)
+{
+    auto const p = testRoot() / name;
+    fs::remove_all(p);
+    fs::create_directories(p.parent_path());
+    return p.string();
+}
+
+std::string writeCase(std::string const& name, std::string const& text)
+{
+    auto const dir = testRoot() / "cases";
+    fs::create_directories(dir);
+    auto const path = (dir / (name + ".yaml")).string();
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string slurp(std::string const& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+tlsph::RunSummary run(std::string const& caseFile, std::string const& out,
+                      std::string const& restart = "", long abortAfter = -1, bool overwrite = false)
+{
+    std::ostringstream log;
+    tlsph::RunOptions o;
+    o.output = out;
+    o.restart = restart;
+    o.plot = false;
+    o.progress = false;
+    o.log = &log;
+    o.abortAfterSteps = abortAfter;
+    o.overwrite = overwrite;
+    return tlsph::runDynamicsCase(tlsph::CaseNode::load(caseFile), o);
+}
+
+template <class T>
+bool sameBits(T const& a, T const& b)
+{
+    return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+// Every dataset and scalar of two checkpoints, bitwise.
+void expectIdenticalCheckpoints(std::string const& a, std::string const& b)
+{
+    auto const A = tlsph::readCheckpoint(a), B = tlsph::readCheckpoint(b);
+    EXPECT_EQ(A.counters.step, B.counters.step);
+    EXPECT_TRUE(sameBits(A.counters.time, B.counters.time));
+    EXPECT_TRUE(sameBits(A.counters.dt, B.counters.dt));
+    EXPECT_TRUE(sameBits(A.counters.firstDt, B.counters.firstDt));
+    EXPECT_TRUE(sameBits(A.counters.hourglassWork, B.counters.hourglassWork))
+        << A.counters.hourglassWork << " vs " << B.counters.hourglassWork;
+    EXPECT_TRUE(sameBits(A.counters.externalWork, B.counters.externalWork));
+    EXPECT_TRUE(sameBits(A.solver.frictionWork, B.solver.frictionWork))
+        << A.solver.frictionWork << " vs " << B.solver.frictionWork;
+    EXPECT_EQ(A.solver.brokenPairs, B.solver.brokenPairs);
+    EXPECT_EQ(A.solver.contactSearched, B.solver.contactSearched);
+    EXPECT_EQ(A.solver.rowLength, B.solver.rowLength);
+    EXPECT_EQ(A.solver.pairMask, B.solver.pairMask);
+    EXPECT_EQ(A.physics, B.physics);
+    ASSERT_EQ(A.extras.size(), B.extras.size());
+    for (auto const& [k, v] : A.extras)
+        EXPECT_TRUE(sameBits(v, B.extras.at(k))) << k;
+    ASSERT_EQ(A.solver.fields.size(), B.solver.fields.size());
+    for (std::size_t f = 0; f < A.solver.fields.size(); ++f)
+    {
+        EXPECT_EQ(A.solver.fields[f].name, B.solver.fields[f].name);
+        EXPECT_EQ(std::memcmp(A.solver.fields[f].values.data(), B.solver.fields[f].values.data(),
+                              A.solver.fields[f].values.size() * sizeof(double)),
+                  0)
+            << "solver field " << A.solver.fields[f].name;
+    }
+    auto pa = A.particles;
+    auto pb = B.particles;
+    int fields = 0;
+    tlsph::forEachParticleFieldPair(
+        pa, pb,
+        [&](char const* name, auto& va, auto& vb)
+        {
+            ++fields;
+            ASSERT_EQ(va.span(), vb.span()) << name;
+            EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.span() * sizeof(*va.data())), 0)
+                << "field " << name;
+        });
+    EXPECT_EQ(fields, 24);
+}
+
+long failedCount(tlsph::Checkpoint const& c)
+{
+    long n = 0;
+    for (long i = 0; i < c.particles.numOwned; ++i)
+        n += c.particles.failed(i) != 0;
+    return n;
+}
+
+double solverFieldNorm(tlsph::Checkpoint const& c, std::string const& name)
+{
+    double s = 0.0;
+    for (auto const& f : c.solver.fields)
+        if (f.name == name)
+            for (double v : f.values)
+                s += std::fabs(v);
+    return s;
+}
+
+struct MatrixRow
+{
+    std::string name, text;
+    long checkpointEvery;
+    // The restart point: the first checkpoint of the uninterrupted run at which this holds.
+    std::function<bool(tlsph::Checkpoint const&)> interesting;
+    std::string event; // what the predicate means, for the report
+};
+
+// Runs the row: uninterrupted, then killed 7 steps after the chosen checkpoint and continued
+// from it in place. Returns the restart step.
+long runMatrixRow(MatrixRow const& row)
+{
+    std::string text = row.text;
+    text += "checkpoint: {interval: " + std::to_string(row.checkpointEvery) + ", keep: 1000}\n";
+    auto const file = writeCase(row.name, text);
+    auto const full = scratch(row.name + "_full"), part = scratch(row.name + "_part");
+    auto const s1 = run(file, full);
+    EXPECT_EQ(s1.status, "finished") << s1.message;
+    long restartStep = -1;
+    for (long step = row.checkpointEvery; step < s1.steps; step += row.checkpointEvery)
+        if (row.interesting(tlsph::readCheckpoint(full + "/" + tlsph::checkpointName(step))))
+        {
+            restartStep = step;
+            break;
+        }
+    EXPECT_GT(restartStep, 0) << row.name << ": no checkpoint after the event (" << row.event << ")";
+    if (restartStep <= 0)
+        return -1;
+    auto const s2 = run(file, part, "", restartStep + 7);
+    EXPECT_EQ(s2.status, "aborted");
+    auto const s3 = run(file, part, part + "/" + tlsph::checkpointName(restartStep));
+    EXPECT_EQ(s3.status, "finished") << s3.message;
+    EXPECT_EQ(s3.steps, s1.steps);
+    std::string const last = "/" + tlsph::checkpointName(s1.steps);
+    expectIdenticalCheckpoints(full + last, part + last);
+    EXPECT_TRUE(slurp(full + "/timeseries.csv") == slurp(part + "/timeseries.csv"))
+        << row.name << ": the time series differ";
+    std::printf("[restart matrix] %-24s %s: restart at step %ld of %ld, bitwise\n", row.name.c_str(),
+                row.event.c_str(), restartStep, s1.steps);
+    return restartStep;
+}
+
+// 1D copper flyer on a target (spall_copper_305_fine.yaml at dx 10 um): contact without friction,
+// Johnson-Cook strength and damage, Mie-Grueneisen, spall failure and pair breaking. The
+// restart point follows the first failure (the case issue 13 reported: 2 failed uninterrupted,
+// 4-6 after a restart, because the broken pairs were not restored).
+std::string const spallCase = "problem: dynamics\n"
+                              "dimension: 1\n"
+                              "bodies:\n"
+                              "  - {name: flyer, shape: box, min: [-0.001], max: [0.0], spacing: 1.0e-5,\n"
+                              "     material: {library: ofhc_copper, spall_stress: 5.0e9}, velocity: [305.0]}\n"
+                              "  - {name: target, shape: box, min: [0.0], max: [0.002], spacing: 1.0e-5,\n"
+                              "     material: {library: ofhc_copper, spall_stress: 5.0e9}}\n"
+                              "contact: {type: particle_to_particle}\n"
+                              "time: {end_time: 1.4e-6}\n"
+                              "output: {interval: 2.0e-7, timeseries_interval: 1.0e-8, fields: [velocity, failed]}\n"
+                              "probes:\n"
+                              "  - {name: v_free, quantity: velocity_x, at: [0.002]}\n";
+
+TEST(RestartMatrix, SpallFailureWithPairBreakingAndContact)
+{
+    runMatrixRow({"spall_failure", spallCase, 100,
+                  [](tlsph::Checkpoint const& c) { return failedCount(c) > 0; },
+                  "after the first failure (broken pairs)"});
+}
+
+// A copper cylinder with hourglass control and JC damage on a steel anvil, Coulomb friction 0.3,
+// struck obliquely so that it slides: contact with friction, the friction work and the
+// contact time-step limit. Restart while the contact and the friction work are under way.
+std::string const anvilCase =
+    "problem: dynamics\n"
+    "dimension: 3\n"
+    "bodies:\n"
+    "  - {name: bar, shape: cylinder, center: [0.0, 0.0, 0.00025], radius: 0.0015, axis: z,\n"
+    "     length: 0.004, spacing: 5.0e-4, material: ofhc_copper, hourglass: 0.5,\n"
+    "     velocity: [40.0, 0.0, -190.0]}\n"
+    "  - {name: anvil, shape: box, min: [-0.003, -0.003, -0.0015], max: [0.003, 0.003, 0.0],\n"
+    "     spacing: 5.0e-4, material: steel_elastic}\n"
+    "contact: {type: particle_to_particle, friction: 0.3}\n"
+    "time: {end_time: 3.0e-6}\n"
+    "output: {interval: 1.0e-6, fields: [velocity]}\n";
+
+TEST(RestartMatrix, ContactWithFrictionAndHourglassControl)
+{
+    runMatrixRow({"anvil_friction", anvilCase, 20,
+                  [](tlsph::Checkpoint const& c)
+                  { return c.solver.frictionWork > 0.0 && solverFieldNorm(c, "contact_potential") > 0.0; },
+                  "during contact, friction work > 0"});
+}
+
+// The same without friction: only the normal springs and the Verlet-skin search state.
+TEST(RestartMatrix, ContactWithoutFriction)
+{
+    std::string text = anvilCase;
+    text.replace(text.find(", friction: 0.3"), 15, "");
+    runMatrixRow({"anvil_frictionless", text, 20,
+                  [](tlsph::Checkpoint const& c) { return solverFieldNorm(c, "contact_potential") > 0.0; },
+                  "during contact"});
+}
+
+// A copper column between four mirror planes, piston-driven, with hourglass control: mirror
+// particles and the last hourglass force (the hourglass work was 3.2283 instead of 3.2350 after
+// a restart, because that force was not restored).
+TEST(RestartMatrix, MirrorPlanesWithHourglassControl)
+{
+    std::string const text =
+        "problem: dynamics\n"
+        "dimension: 3\n"
+        "bodies:\n"
+        "  - {name: column, shape: box, min: [-2.0e-4, 0.0, 0.0], max: [2.0e-3, 5.0e-4, 5.0e-4],\n"
+        "     spacing: 1.0e-4, material: ofhc_copper, hourglass: 0.5, velocity: [0.0, 20.0, 0.0]}\n"
+        "boundary_conditions:\n"
+        "  - {name: piston, type: velocity, region: {min: [-1.0, -1.0, -1.0], max: [0.0, 1.0, 1.0]},\n"
+        "     velocity: [100.0, 0.0, 0.0], components: [x]}\n"
+        "  - {type: symmetry_plane, normal: z, position: 0.0}\n"
+        "  - {type: symmetry_plane, normal: z, position: 5.0e-4}\n"
+        "time: {end_time: 6.0e-7}\n"
+        "output: {interval: 2.0e-7, fields: [velocity, stress]}\n";
+    runMatrixRow({"mirror_hourglass", text, 20,
+                  [](tlsph::Checkpoint const& c)
+                  { return c.counters.hourglassWork != 0.0 && solverFieldNorm(c, "hourglass_force") > 0.0; },
+                  "hourglass forces acting"});
+}
+
+// Johnson-Cook damage to failure (not spall): a copper bar in 1D strain hit by a piston, with a
+// failure strain lowered to 1 % (D1 = 0.01, D2 = 0) so that the compressed material fails.
+TEST(RestartMatrix, JohnsonCookDamageToFailure)
+{
+    std::string const text =
+        "problem: dynamics\n"
+        "dimension: 1\n"
+        "bodies:\n"
+        "  - {name: bar, shape: box, min: [-5.0e-5], max: [0.002], spacing: 1.0e-5,\n"
+        "     material: {library: ofhc_copper, D1: 0.01, D2: 0.0}}\n"
+        "boundary_conditions:\n"
+        "  - {name: piston, type: velocity, region: {min: [-1.0], max: [0.0]}, velocity: [300.0]}\n"
+        "time: {end_time: 2.0e-7}\n"
+        "output: {interval: 1.0e-7, fields: [velocity, damage, failed]}\n";
+    runMatrixRow({"jc_damage", text, 40,
+                  [](tlsph::Checkpoint const& c) { return failedCount(c) > 0; },
+                  "after the first JC-damage failure"});
+}
+
+// Updated Lagrangian (conventional SPH): the neighbour list is searched again every step, so
+// the state is the particle fields alone.
+TEST(RestartMatrix, UpdatedLagrangian)
+{
+    std::string const text =
+        "problem: dynamics\n"
+        "dimension: 1\n"
+        "bodies:\n"
+        "  - {name: bar, shape: box, min: [-5.0e-4], max: [0.02], spacing: 2.5e-4,\n"
+        "     material: steel_elastic, formulation: updated_lagrangian, correction: gradient_correction}\n"
+        "boundary_conditions:\n"
+        "  - {name: piston, type: velocity, region: {min: [-1.0], max: [0.0]}, velocity: [10.0]}\n"
+        "time: {end_time: 2.5e-6}\n"
+        "output: {interval: 1.0e-6, fields: [velocity, stress]}\n";
+    runMatrixRow({"updated_lagrangian", text, 40,
+                  [](tlsph::Checkpoint const& c) { return c.counters.time > 1.0e-6; },
+                  "mid-run"});
+}
+} // namespace
+
+namespace
+{
+// 1D steel bar, piston 10 m/s (as tests/host_case.cpp).
+std::string barCase(double endTime, long checkpointEvery, std::string const& material = "steel_elastic",
+                    std::string const& piston = "10.0")
+{
+    return "problem: dynamics\n"
+           "dimension: 1\n"
+           "bodies:\n"
+           "  - {name: bar, shape: box, min: [-0.0005], max: [0.02], spacing: 0.00025, material: " +
+           material +
+           "}\n"
+           "boundary_conditions:\n"
+           "  - {name: piston, type: velocity, region: {min: [-0.0005], max: [0.0]}, velocity: [" +
+           piston +
+           "]}\n"
+           "time: {end_time: " +
+           std::to_string(endTime) +
+           "}\n"
+           "output: {interval: 1.0e-6, fields: [velocity, stress]}\n"
+           "checkpoint: {interval: " +
+           std::to_string(checkpointEvery) + ", keep: 50}\n";
+}
+
+std::string errorOfRun(std::string const& file, std::string const& out, std::string const& restart)
+{
+    try
+    {
+        run(file, out, restart);
+    }
+    catch (std::exception const& e)
+    {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(Restart, ChangedPhysicsIsRefusedNamingTheKeyAndEndTimeMayChange)
+{
+    auto const file = writeCase("bar_a", barCase(2.0e-6, 50));
+    auto const out = scratch("physics");
+    ASSERT_EQ(run(file, out).status, "finished");
+    std::string const ck = out + "/" + tlsph::checkpointName(100);
+    ASSERT_TRUE(fs::exists(ck));
+
+    // Another piston speed (issue 13: 10 -> 50 m/s was silently ignored).
+    auto const faster = writeCase("bar_b", barCase(2.0e-6, 50, "steel_elastic", "50.0"));
+    std::string e = errorOfRun(faster, scratch("physics_b"), ck);
+    EXPECT_NE(e.find("boundary_conditions[0].velocity[0]: 10 -> 50"), std::string::npos) << e;
+    EXPECT_NE(e.find("without --restart"), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(testRoot() / "physics_b")) << "a refused restart left a folder";
+    // Another material with the same particle count (issue 13: silently applied).
+    auto const copper = writeCase("bar_c", barCase(2.0e-6, 50, "ofhc_copper"));
+    e = errorOfRun(copper, scratch("physics_c"), ck);
+    EXPECT_NE(e.find("bodies[0].material: steel_elastic -> ofhc_copper"), std::string::npos) << e;
+    // A later end time and other output settings are allowed, and continue the same run: the
+    // result equals an uninterrupted run to the later end time, bitwise.
+    auto longer = barCase(3.0e-6, 50);
+    longer.replace(longer.find("interval: 1.0e-6"), 16, "interval: 5.0e-7");
+    auto const later = writeCase("bar_d", longer);
+    auto const direct = scratch("physics_direct");
+    auto const s1 = run(later, direct);
+    auto const cont = scratch("physics_cont");
+    auto const s2 = run(later, cont, out + "/" + tlsph::latestCheckpoint(out).substr(out.size() + 1));
+    ASSERT_EQ(s2.status, "finished");
+    EXPECT_EQ(s1.steps, s2.steps);
+    expectIdenticalCheckpoints(direct + "/" + tlsph::checkpointName(s1.steps),
+                               cont + "/" + tlsph::checkpointName(s2.steps));
+}
+
+// Opens a checkpoint and flips one bit of one double of a dataset, or sets an attribute.
+void flipBit(std::string const& file, std::string const& dataset, std::size_t index)
+{
+    hid_t const f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    hid_t const d = H5Dopen2(f, dataset.c_str(), H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    hid_t const space = H5Dget_space(d);
+    std::vector<double> v(std::size_t(H5Sget_simple_extent_npoints(space)));
+    H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    std::uint64_t bits;
+    std::memcpy(&bits, &v[index], 8);
+    bits ^= 1ull << 20;
+    std::memcpy(&v[index], &bits, 8);
+    H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    H5Sclose(space);
+    H5Dclose(d);
+    H5Fclose(f);
+}
+
+void setTime(std::string const& file, double t)
+{
+    hid_t const f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    hid_t const a = H5Aopen(f, "time", H5P_DEFAULT);
+    ASSERT_GE(a, 0);
+    H5Awrite(a, H5T_NATIVE_DOUBLE, &t);
+    H5Aclose(a);
+    H5Fclose(f);
+}
+
+std::string readError(std::string const& file)
+{
+    try
+    {
+        tlsph::readCheckpoint(file);
+    }
+    catch (std::exception const& e)
+    {
+        return e.what();
+    }
+    return "";
+}
+
+TEST(Restart, DamagedOrDoctoredCheckpointsAreRefused)
+{
+    auto const file = writeCase("bar_damage", barCase(1.0e-6, 50));
+    auto const out = scratch("damage");
+    ASSERT_EQ(run(file, out).status, "finished");
+    std::string const good = out + "/" + tlsph::checkpointName(50);
+    EXPECT_EQ(readError(good), "");
+    for (std::string const set : {"v", "x", "sigma", "solver_hourglass_force"})
+    {
+        std::string const bad = out + "/bitflip_" + set + ".h5";
+        fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
+        flipBit(bad, set, 7);
+        std::string const e = readError(bad);
+        EXPECT_NE(e.find("dataset '" + set + "' does not match its checksum"), std::string::npos) << e;
+    }
+    // A changed scalar: the scalars' checksum.
+    std::string const bad = out + "/time.h5";
+    fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
+    setTime(bad, -1.0);
+    EXPECT_NE(readError(bad).find("scalars (time, step, counters) do not match"), std::string::npos);
+    // A checkpoint written with an impossible time (checksums consistent): refused by value.
+    auto ck = tlsph::readCheckpoint(good);
+    ck.counters.time = -1.0;
+    tlsph::writeCheckpoint(out + "/negative_time.h5", ck);
+    EXPECT_NE(readError(out + "/negative_time.h5").find("the time is -1"), std::string::npos);
+    ck.counters.time = 1.0e-7;
+    ck.counters.dt = std::nan("");
+    tlsph::writeCheckpoint(out + "/nan_dt.h5", ck);
+    EXPECT_NE(readError(out + "/nan_dt.h5").find("the time step is nan"), std::string::npos)
+        << readError(out + "/nan_dt.h5");
+}
+
+std::vector<std::string> namesIn(std::string const& dir)
+{
+    std::vector<std::string> names;
+    for (auto const& e : fs::directory_iterator(dir))
+        names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+TEST(Restart, OverwriteRemovesAnEarlierRunsFilesAndKeepsTheUsers)
+{
+    // Issue 13: --overwrite into the folder of an earlier, longer run kept its checkpoints; the
+    // rotation deleted the new ones and a later --restart DIR resumed the stale run.
+    auto const longer = writeCase("bar_long", barCase(3.0e-6, 50));
+    auto const shorter = writeCase("bar_short", barCase(1.0e-6, 50));
+    auto const out = scratch("overwrite");
+    auto const sLong = run(longer, out);
+    ASSERT_EQ(sLong.status, "finished");
+    std::ofstream(out + "/notes.txt") << "mine\n";
+    auto const sShort = run(shorter, out, "", -1, true);
+    ASSERT_EQ(sShort.status, "finished");
+    ASSERT_LT(sShort.steps, sLong.steps);
+    EXPECT_TRUE(fs::exists(out + "/notes.txt"));
+    EXPECT_EQ(slurp(out + "/notes.txt"), "mine\n");
+    for (auto const& n : namesIn(out))
+        if (n.rfind("checkpoint_", 0) == 0 || n.rfind("particles_", 0) == 0)
+        {
+            EXPECT_LE(std::stol(n.substr(n.find('_') + 1)), sShort.steps) << n << " is stale";
+        }
+    EXPECT_EQ(tlsph::latestCheckpoint(out), out + "/" + tlsph::checkpointName(sShort.steps));
+    EXPECT_TRUE(tlsph::writtenByTlsph("checkpoint_000000050.h5"));
+    EXPECT_FALSE(tlsph::writtenByTlsph("checkpoint_final.h5"));
+    EXPECT_FALSE(tlsph::writtenByTlsph("notes.txt"));
+}
+
+int command(std::string const& args, std::string& err, std::string const& prefix = "")
+{
+    std::string const errFile = (testRoot() / "cmd.err").string();
+    int const rc = std::system((prefix + std::string(TLSPH_EXE) + " " + args + " > /dev/null 2> " + errFile).c_str());
+    err = slurp(errFile);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(Restart, SigtermFinishesTheStepWritesACheckpointAndResumesBitwise)
+{
+    auto const file = writeCase("bar_sigterm", barCase(4.0e-5, 0));
+    auto const full = scratch("sigterm_full"), part = scratch("sigterm_part");
+    std::string err;
+    ASSERT_EQ(command("run " + file + " --no-plot --threads 1 --output " + full, err), 0) << err;
+    // SIGTERM once the run is stepping (its first frame exists).
+    std::string const first = part + "/particles_000000000.h5";
+    std::string const script = "( " + std::string(TLSPH_EXE) + " run " + file + " --no-plot --threads 1 --output " +
+                               part + " > " + part + ".out 2> " + part + ".err & pid=$!; i=0; while [ ! -e " + first +
+                               " ] && [ $i -lt 20000 ]; do sleep 0.001; i=$((i+1)); done; sleep 0.05; kill -TERM $pid; "
+                               "wait $pid; echo $? > " + part + ".rc )";
+    std::system(("bash -c '" + script + "'").c_str());
+    ASSERT_EQ(slurp(part + ".rc"), "143\n") << slurp(part + ".err");
+    std::string const e = slurp(part + ".err");
+    EXPECT_NE(e.find("interrupted by SIGTERM at step"), std::string::npos) << e;
+    EXPECT_NE(e.find("--restart " + part), std::string::npos) << e;
+    EXPECT_EQ(std::count(e.begin(), e.end(), '\n'), 1) << e;
+    EXPECT_NE(slurp(part + "/summary.json").find("\"status\": \"interrupted\""), std::string::npos);
+    // Its progress output reached the file line by line (line-buffered, not at exit only).
+    EXPECT_NE(slurp(part + ".out").find("output in " + part), std::string::npos);
+    auto const interrupted = tlsph::latestCheckpoint(part);
+    ASSERT_FALSE(interrupted.empty());
+    ASSERT_NE(interrupted, tlsph::latestCheckpoint(full)) << "the run finished before the signal";
+    ASSERT_EQ(command("run " + file + " --no-plot --threads 1 --restart " + part, err), 0) << err;
+    auto const last = tlsph::latestCheckpoint(full);
+    expectIdenticalCheckpoints(last, part + "/" + fs::path(last).filename().string());
+    EXPECT_TRUE(slurp(full + "/timeseries.csv") == slurp(part + "/timeseries.csv"));
+}
+
+TEST(Restart, AFailedWriteStopsTheRunAndLeavesOnlyCompleteFiles)
+{
+    // A file-size limit (ulimit -f, in KiB) stands for a full disk: the write fails with EFBIG.
+    auto text = barCase(2.0e-5, 0);
+    text.replace(text.find("interval: 1.0e-6"), 16, "interval: 1.0e-7");
+    auto const file = writeCase("bar_full_disk", text);
+    auto const out = scratch("full_disk");
+    std::string err;
+    int const rc = command("run " + file + " --no-plot --threads 1 --output " + out, err, "ulimit -f 48; ");
+    EXPECT_EQ(rc, 1) << err;
+    EXPECT_NE(err.find("File too large"), std::string::npos) << err;
+    EXPECT_NE(err.find(out), std::string::npos) << err;
+    for (auto const& n : namesIn(out))
+    {
+        EXPECT_EQ(n.find(".tmp"), std::string::npos) << n << " left behind";
+        if (n.size() > 3 && n.substr(n.size() - 3) == ".h5")
+        {
+            EXPECT_NO_THROW(tlsph::Hdf5File::openReadOnly(out + "/" + n).dims("x")) << n;
+        }
+    }
+    std::string const csv = slurp(out + "/timeseries.csv");
+    ASSERT_FALSE(csv.empty());
+    EXPECT_EQ(csv.back(), '\n') << "the time series ends mid-row";
+}
+
+TEST(Restart, AZeroTimeStepAtTheStartIsAnErrorBeforeAnyOutput)
+{
+    // Issue 13: a density of 1e-300 passed `check` with a time step of 0 s, and `run` never
+    // advanced time (114 MB of CSV in 60 s).
+    auto const file = writeCase("bar_dt0", barCase(1.0e-6, 0, "{library: steel_elastic, density: 1.0e-300}"));
+    auto const out = scratch("dt0");
+    std::string err;
+    EXPECT_EQ(command("check " + file, err), 1) << err;
+    EXPECT_NE(err.find("bar_dt0.yaml:4:"), std::string::npos) << err;
+    EXPECT_NE(err.find("key 'material'"), std::string::npos) << err;
+    EXPECT_NE(err.find("the time step at t = 0 is"), std::string::npos) << err;
+    EXPECT_EQ(command("run " + file + " --no-plot --output " + out, err), 1) << err;
+    EXPECT_NE(err.find("the time step at t = 0 is"), std::string::npos) << err;
+    EXPECT_FALSE(fs::exists(out)) << "a run refused before its first step left its folder";
+}
+
+TEST(Restart, TimeSeriesAreBitwiseEqualAtOneAndTwoThreadsWithContactAndFriction)
+{
+    // Issue 13: energies and momenta of a contact case differed at 1e-14 between thread counts.
+    auto const file = writeCase("anvil_threads", anvilCase);
+    auto const one = scratch("threads_1"), two = scratch("threads_2");
+    std::string err;
+    ASSERT_EQ(command("run " + file + " --no-plot --threads 1 --output " + one, err), 0) << err;
+    ASSERT_EQ(command("run " + file + " --no-plot --threads 2 --output " + two, err), 0) << err;
+    std::string const a = slurp(one + "/timeseries.csv"), b = slurp(two + "/timeseries.csv");
+    EXPECT_GT(std::count(a.begin(), a.end(), '\n'), 50);
+    EXPECT_TRUE(a == b) << "time series differ between 1 and 2 threads";
+}
+} // namespace
