@@ -46,7 +46,7 @@ missing=$(ldd "$tests" 2>/dev/null | grep 'not found' || true)
 # Source tree path compiled into the tests.
 src_dir=$(cat "$build/runtime-libs/tlsph-source-dir.txt" 2>/dev/null ||
   sed -n 's/^tlsph_SOURCE_DIR:STATIC=//p' "$build/CMakeCache.txt" 2>/dev/null)
-src_dir=${TLSPH_BUILT_SOURCE_DIR:-${src_dir:-/work/main}}
+src_dir=${TLSPH_BUILT_SOURCE_DIR:-${src_dir:-$top}}
 if [ ! -e "$src_dir" ] && [ "$src_dir" != "$top" ]; then
   mkdir -p "$(dirname "$src_dir")" 2>/dev/null && ln -s "$top" "$src_dir" 2>/dev/null \
     && say "linked $src_dir -> $top (source path compiled into the tests)" \

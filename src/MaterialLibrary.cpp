@@ -14,7 +14,7 @@ MaterialParameters ofhcCopper()
     p.damage = "johnson_cook";
     p.values = {
         {"density", 8960.0},
-        {"shear_modulus", 47.7e9}, // cases.md (paper section 5.4)
+        {"shear_modulus", 47.7e9}, // paper section 5.4
         // Johnson & Cook, Proc. 7th Int. Symp. Ballistics, The Hague (1983) 541-547, OFHC copper:
         {"A", 90.0e6},
         {"B", 292.0e6},
@@ -24,16 +24,16 @@ MaterialParameters ofhcCopper()
         {"epsdot0", 1.0},
         {"T_melt", 1356.0}, // JC 1983 / Steinberg
         {"T_room", 300.0},  // chosen (not stated in the paper)
-        {"c_v", 383.0},     // JC 1983, cases.md
+        {"c_v", 383.0},     // JC 1983, paper section 5.4
         {"beta", 0.9},      // Taylor-Quinney, chosen
         // Johnson & Cook, Eng. Fract. Mech. 21 (1985) 31-48, OFHC copper; D5 = 0 as in the
-        // paper (cases.md), JC 1985 lists D5 = 1.12.
+        // paper, JC 1985 lists D5 = 1.12.
         {"D1", 0.54},
         {"D2", 4.89},
         {"D3", -3.03},
         {"D4", 0.014},
         {"D5", 0.0},
-        // Mie-Grueneisen as in cases.md (paper section 5.4; Steinberg 1996 copper).
+        // Mie-Grueneisen as in the paper (section 5.4; Steinberg 1996 copper).
         {"sound_speed", 3940.0},
         {"S1", 1.489},
         {"S2", 0.0},
@@ -51,7 +51,7 @@ MaterialParameters ti6al4v()
     p.strength = "elastic_perfectly_plastic";
     p.eos = "linear";
     p.values = {
-        {"density", 4530.0}, // cases.md (paper section 5.2)
+        {"density", 4530.0}, // paper section 5.2
         {"youngs_modulus", 116.0e9},
         {"poisson_ratio", 0.342},
         // Not stated in the paper; chosen: the Johnson-Cook A of Ti-6Al-4V, Lesuer,
@@ -68,7 +68,7 @@ MaterialParameters al2024()
     p.strength = "elastic_perfectly_plastic";
     p.eos = "linear";
     p.values = {
-        {"density", 2780.0}, // cases.md (paper section 5.2)
+        {"density", 2780.0}, // paper section 5.2
         {"youngs_modulus", 74.3e9},
         {"poisson_ratio", 0.342},
         // Not stated in the paper; chosen: the Johnson-Cook A of 2024-T3, Lesuer,

@@ -450,6 +450,6 @@ TEST(CaseRun, LibraryMaterialCanDropItsDamageModel)
     EXPECT_EQ(m.damageModel, tlsph::DamageModel::None);
     EXPECT_EQ(m.strengthModel, tlsph::StrengthModel::JohnsonCook);
     EXPECT_EQ(m.eosModel, tlsph::EosModel::MieGruneisen);
-    EXPECT_EQ(m.johnsonCook.A, 90.0e6); // cases.md: A = 90 MPa
+    EXPECT_EQ(m.johnsonCook.A, 90.0e6); // paper section 5.4: A = 90 MPa
 }
 } // namespace

@@ -1,6 +1,6 @@
 # Normal impact of a 0.74 kg prismatic elastic projectile at 137 m/s on a clamped
-# 0.30 x 0.30 x 0.011 m aluminium plate, 3D (paper section 5.3; data in
-# /work/shared/docs/cases.md). One quarter is modelled (x, y >= 0), cut by the symmetry planes
+# 0.30 x 0.30 x 0.011 m aluminium plate, 3D (paper section 5.3).
+# One quarter is modelled (x, y >= 0), cut by the symmetry planes
 # x = 0 and y = 0 with mirror particles. Full model: 110 x 110 x 4 plate particles (0.3025 m span between the clamped
 # layers' centres 0.2998 m), 16 x 16 x 18 in the projectile.
 #

@@ -1,5 +1,5 @@
-# Titanium flyer on an aluminium target at 550 m/s, 2D plane strain (paper section 5.2; data in
-# /work/shared/docs/cases.md). Elastic-perfectly plastic plates, particle-to-particle contact,
+# Titanium flyer on an aluminium target at 550 m/s, 2D plane strain (paper section 5.2).
+# Elastic-perfectly plastic plates, particle-to-particle contact,
 # Total Lagrangian correction (Method B), about 5000 particles.
 #
 # The paper gives the masses per unit thickness (flyer 0.0442 kg/m, target 0.112 kg/m), not the

@@ -19,7 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-RHO0, C0 = 8960.0, 3940.0  # cases.md: density, Mie-Grueneisen C0 (bulk sound speed)
+RHO0, C0 = 8960.0, 3940.0  # paper section 5.4: density, Mie-Grueneisen C0 (bulk sound speed)
 TARGET = (0.0, 0.002)  # [m] target reference extent in the case files
 THICK = TARGET[1] - TARGET[0]
 

@@ -1,5 +1,5 @@
 # Spall of OFHC copper: a copper flyer hits a copper target twice its thickness, 1D strain
-# (paper section 5.4; data in /work/shared/docs/cases.md). The resolution study of
+# (paper section 5.4). The resolution study of
 # spall_copper_290.yaml: dimension: 1 is the same uniaxial state of strain as the paper's 3D column
 # between symmetry planes (measured: the 3D column's cross-sections are uniform to 1e-9, and its
 # results equal the 1D ones at the same spacing to 0.3 %), at 1/30 of the cost, so the thickness
@@ -21,7 +21,7 @@ bodies:
     min: [-0.001]           # [m] flyer thickness 1 mm: NOT STATED in the paper (only 1:2); chosen
     max: [0.0]
     spacing: 2.0e-6         # [m] 500 particles through the flyer (the 3D column: 125)
-    material: &copper       # JC strength + damage, Mie-Grueneisen: constants of cases.md
+    material: &copper       # JC strength + damage, Mie-Grueneisen: constants of the paper's section 5.4
       library: ofhc_copper
       spall_stress: 5.0e9   # [Pa] as spall_copper_290.yaml (chosen: see there and README)
     velocity: [290.0]       # [m/s] paper

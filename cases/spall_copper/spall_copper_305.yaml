@@ -1,5 +1,5 @@
 # Spall of OFHC copper: a copper flyer hits a copper target twice its thickness (paper section
-# 5.4; data in /work/shared/docs/cases.md). As in the paper: 3D, 9375 particles, symmetry planes
+# 5.4). As in the paper: 3D, 9375 particles, symmetry planes
 # on the four lateral faces (mirror particles: a uniaxial state of strain), particle-to-particle
 # contact between the plates. The column is 5 x 5 particles wide and 125 + 250 long.
 #
@@ -19,7 +19,7 @@ bodies:
     min: [-0.001, 0.0, 0.0]     # [m] flyer thickness 1 mm: NOT STATED in the paper (only 1:2); chosen
     max: [0.0, 4.0e-5, 4.0e-5]  # [m] lateral 40 um = 5 particles: the thinnest column the mirror planes allow
     spacing: 8.0e-6             # [m] 125 x 5 x 5 = 3125 particles; with the target 9375 (paper)
-    material: &copper           # JC strength + damage, Mie-Grueneisen: the constants of cases.md
+    material: &copper           # JC strength + damage, Mie-Grueneisen: the constants of the paper's section 5.4
       library: ofhc_copper
       spall_stress: 5.0e9       # [Pa] NOT STATED in the paper: chosen so that the paper's outcomes
                                 # (spall at 305 m/s, none at 290) come out: the largest tensile stress

@@ -2,7 +2,7 @@
 # paper's outcomes) does at 305 m/s: the target spalls early, a scab flies off and the free
 # surface shows a pull-back and ring-up. Otherwise as spall_copper_305_fine.yaml.
 # Spall of OFHC copper: a copper flyer hits a copper target twice its thickness, 1D strain
-# (paper section 5.4; data in /work/shared/docs/cases.md). The resolution study of
+# (paper section 5.4). The resolution study of
 # spall_copper_305.yaml: dimension: 1 is the same uniaxial state of strain as the paper's 3D column
 # between symmetry planes (measured: the 3D column's cross-sections are uniform to 1e-9, and its
 # results equal the 1D ones at the same spacing to 0.3 %), at 1/30 of the cost, so the thickness
@@ -24,7 +24,7 @@ bodies:
     min: [-0.001]           # [m] flyer thickness 1 mm: NOT STATED in the paper (only 1:2); chosen
     max: [0.0]
     spacing: 4.0e-6         # [m] 250 particles through the flyer
-    material: &copper       # JC strength + damage, Mie-Grueneisen: constants of cases.md
+    material: &copper       # JC strength + damage, Mie-Grueneisen: constants of the paper's section 5.4
       library: ofhc_copper
       spall_stress: 1.3e9   # [Pa] a measured OFHC copper spall strength (order of the plate-impact
                             # literature values, 1.2-1.5 GPa; see README: not verified against a paper here)

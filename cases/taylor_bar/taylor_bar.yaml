@@ -3,7 +3,7 @@
 # plane for the bar with mirror particles behind it: the bar meets its own mirror image, which
 # is what a frictionless rigid wall does (no wall body, no contact needed).
 # Johnson-Cook strength, Mie-Grueneisen EOS (ofhc_copper: the constants of the paper's
-# section 5.4, cases.md), with its JC damage kept (in compression the JC failure strain is
+# section 5.4), with its JC damage kept (in compression the JC failure strain is
 # D1 + D2 exp(-3.03 sigma*) = 13.9 at sigma* = -1/3, so no particle should fail; README).
 #
 #   tlsph run cases/taylor_bar/taylor_bar.yaml --output taylor_bar_out
@@ -18,7 +18,7 @@ bodies:
     axis: z
     length: 0.0254            # [m] L0 = 25.4 mm (Johnson & Cook 1983)
     spacing: 5.08e-4          # [m] chosen: 15 particles across, 50 along (8,800 particles)
-    material: ofhc_copper     # JC A B n C m, D1-D5, G, rho, c_v, T_melt; MG C0 S1 gamma0 a (cases.md)
+    material: ofhc_copper     # JC A B n C m, D1-D5, G, rho, c_v, T_melt; MG C0 S1 gamma0 a (paper section 5.4)
     velocity: [0.0, 0.0, -190.0]  # [m/s] towards the wall (Johnson & Cook 1983)
     kernel: cubic_spline      # chosen
     h_factor: 1.2             # chosen

@@ -9,7 +9,7 @@
 //
 // Stress update (updateStress), in this order:
 //  1. failed point: s = 0, p = max(p_EOS, 0) (no deviator, no tension); nothing else changes;
-//  2. objective (Jaumann) trial deviator, forward Euler as in method.md section 3:
+//  2. objective (Jaumann) trial deviator, forward Euler (the paper's eq. 62):
 //       s* = s + dt (2G dev(d) + w s - s w),   w = skew(L), d = sym(L), L = Fdot F^-1
 //     (sigma_dot = C:d + W sigma - sigma W; a body in rigid rotation R = exp(W t) carries
 //     sigma(t) = R sigma0 R^T: the sign is checked by a test);
