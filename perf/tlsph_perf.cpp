@@ -8,6 +8,9 @@
 //
 // For each N: a cubic lattice block of about N particles (spacing dx = 1 mm, h = 1.2 dx, cubic
 // spline, Method B correction, variational momentum), S time steps after one warm-up step.
+// With KOKKOS_PROFILE_LIBRARY (Kokkos 3) or KOKKOS_TOOLS_LIBS (4, 5) naming
+// perf/libtlsph_kokkos_counters.so (perf/counters), the launches, fences, allocations and
+// copies per step of the timed steps go to stderr.
 // Prints one CSV line per N:
 //   particles,neighbours_per_particle,steps,seconds,particle_steps_per_second,interactions_per_second
 // then a per-kernel breakdown, the memory per particle, and the bandwidth the step reaches
@@ -85,7 +88,11 @@ void runOne(long target, int steps)
     auto const t0 = solver.timers();
     ExecSpace().fence();
     Kokkos::Timer timer;
+    // Counted by perf/counters (a Kokkos Tools library) when it is loaded: launches, fences,
+    // allocations and copies per step.
+    Kokkos::Profiling::pushRegion(fmt::format("tlsph::count:{}:plain TL step, {} particles", steps, n));
     auto status = solver.run(1e30, steps);
+    Kokkos::Profiling::popRegion();
     ExecSpace().fence();
     double const seconds = timer.seconds();
     if (!status.ok())
@@ -192,7 +199,10 @@ void runContactBench(int steps)
         auto const c0 = solver.contact().statistics();
         ExecSpace().fence();
         Kokkos::Timer timer;
+        Kokkos::Profiling::pushRegion(
+            fmt::format("tlsph::count:{}:contact step, skin {} dx", steps, skin));
         auto const status = solver.run(1e30, steps);
+        Kokkos::Profiling::popRegion();
         ExecSpace().fence();
         double const total = timer.seconds();
         if (!status.ok())
