@@ -21,6 +21,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(assimp REQUIRED) # shape: mesh (STL, OBJ, ...)
 
 # Kokkos 5 requires C++20; Kokkos 3.4/4.x are used with C++17.
 if(Kokkos_VERSION VERSION_GREATER_EQUAL 5.0)

@@ -1,0 +1,145 @@
+// Triangle meshes as bodies: reading (STL ASCII / binary, OBJ), the checks of a usable surface,
+// and the fill of the lattice inside it, against bodies whose particles are known exactly (a
+// cube is the box shape's lattice), against analytic volumes (sphere, torus) and against the same
+// mesh in other units. The meshes are written by scripts/make_meshes.py.
+#include "MeshFill.hpp"
+#include "TriangleMesh.hpp"
+
+#include <tlsph/Lattice.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+
+namespace
+{
+std::string meshFile(std::string const& name)
+{
+    return std::string(TLSPH_SOURCE_DIR) + "/tests/data/meshes/" + name;
+}
+
+tlsph::TriangleMesh scaled(std::string const& name, double scale)
+{
+    auto m = tlsph::readTriangleMesh(meshFile(name));
+    tlsph::MeshTransform t;
+    t.scale = scale;
+    tlsph::transformMesh(m, t);
+    return m;
+}
+
+double const pi = 3.14159265358979323846;
+
+TEST(Mesh, ACubeInEveryFormatIsTheBoxLattice)
+{
+    // The faces are split along diagonals that whole lattice lines lie on (y = z on the faces
+    // x = 0 and x = 1): the case that needs the watertight tie rule.
+    auto const box = tlsph::latticeBox(3, {0.0, 0.0, 0.0}, {0.01, 0.01, 0.01}, 0.001);
+    ASSERT_EQ(box.size(), 1000u);
+    for (std::string const f : {"cube.stl", "cube_binary.stl", "cube.obj"})
+    {
+        SCOPED_TRACE(f);
+        auto const m = scaled(f, 0.01);
+        EXPECT_EQ(m.vertices.size(), 8u); // welded: STL repeats each corner per facet
+        EXPECT_EQ(m.triangles.size(), 12u);
+        EXPECT_TRUE(tlsph::meshDefects(m).ok());
+        EXPECT_NEAR(tlsph::meshVolume(m), 1.0e-6, 1e-18);
+        auto const pts = tlsph::fillMesh(m, 0.001, 0.0, 1);
+        ASSERT_EQ(pts.size(), box.size());
+        for (std::size_t k = 0; k < pts.size(); ++k)
+            for (int d = 0; d < 3; ++d)
+                ASSERT_EQ(pts[k][d], box[k][d]);
+    }
+}
+
+TEST(Mesh, ARotatedCubeKeepsItsVolumeAndParticleCount)
+{
+    // 30 degrees about z and 20 about x, shifted: no lattice line is aligned with an edge any
+    // more; the count must still match the volume to the surface-layer error.
+    auto m = tlsph::readTriangleMesh(meshFile("cube.stl"));
+    tlsph::MeshTransform t;
+    t.scale = 0.02;
+    t.rotateDegrees = {20.0, 0.0, 30.0};
+    t.translate = {0.1, -0.2, 0.3};
+    tlsph::transformMesh(m, t);
+    EXPECT_NEAR(tlsph::meshVolume(m), 8.0e-6, 8.0e-6 * 1e-12);
+    double const dx = 0.001; // 20 particles along an edge
+    auto const pts = tlsph::fillMesh(m, dx, 0.0, 1);
+    double const v = double(pts.size()) * dx * dx * dx;
+    std::printf("[mesh] rotated cube: %zu particles, N dx^3 / V = %.4f\n", pts.size(), v / 8.0e-6);
+    EXPECT_NEAR(v / 8.0e-6, 1.0, 0.03); // surface layer ~ 6 faces x 20^2 x 1/2 point scatter
+}
+
+TEST(Mesh, ASphereMeshFillsTheSphereShapesLatticeInsideItsPolyhedron)
+{
+    double const R = 0.005, dx = R / 10.0;
+    auto const m = scaled("sphere_m.stl", 1.0);
+    EXPECT_TRUE(tlsph::meshDefects(m).ok());
+    double const vMesh = tlsph::meshVolume(m), vSphere = 4.0 / 3.0 * pi * R * R * R;
+    EXPECT_GT(vMesh, 0.975 * vSphere); // 512 triangles inscribed in the sphere: 0.977
+    EXPECT_LT(vMesh, vSphere);
+    auto const pts = tlsph::fillMesh(m, dx, 0.0, 1);
+    // The sphere shape: the same lattice (the mesh's bounding box is the sphere's, to float
+    // precision), cut by the radius.
+    std::size_t inSphere = 0, outside = 0;
+    for (auto const& p : tlsph::latticeBox(3, {-R, -R, -R}, {R, R, R}, dx))
+        inSphere += p[0] * p[0] + p[1] * p[1] + p[2] * p[2] <= R * R;
+    for (auto const& p : pts)
+        outside += p[0] * p[0] + p[1] * p[1] + p[2] * p[2] > R * R * (1.0 + 1e-6);
+    EXPECT_EQ(outside, 0u) << "a particle of the inscribed polyhedron lies outside the sphere";
+    std::printf("[mesh] sphere R/dx = 10: mesh %zu, sphere shape %zu particles; N dx^3 / V_mesh = %.4f\n",
+                pts.size(), inSphere, double(pts.size()) * dx * dx * dx / vMesh);
+    EXPECT_LE(pts.size(), inSphere);
+    // The count ratio follows the volume ratio to the surface layer's scatter (R / dx = 10).
+    EXPECT_NEAR(double(pts.size()) / double(inSphere), vMesh / vSphere, 0.03);
+    EXPECT_NEAR(double(pts.size()) * dx * dx * dx / vMesh, 1.0, 0.03);
+}
+
+TEST(Mesh, AMeshInMillimetresScaledToMetresEqualsTheMeshInMetres)
+{
+    double const dx = 0.0005;
+    auto const a = tlsph::fillMesh(scaled("sphere_m.stl", 1.0), dx, 0.0, 1);
+    auto const b = tlsph::fillMesh(scaled("sphere_mm.stl", 0.001), dx, 0.0, 1);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+        for (int d = 0; d < 3; ++d)
+            ASSERT_NEAR(a[k][d], b[k][d], 1e-6 * dx); // float32 vertices in both files
+}
+
+TEST(Mesh, ATorusHasItsVolumeAndItsHole)
+{
+    // Non-convex, genus 1: R = 2, r = 0.75 (scaled to cm), V = 2 pi^2 R r^2.
+    double const s = 0.01, R = 2.0 * s, r = 0.75 * s, dx = r / 8.0;
+    auto const m = scaled("torus.obj", s);
+    EXPECT_TRUE(tlsph::meshDefects(m).ok()) << tlsph::meshDefects(m).describe();
+    double const vExact = 2.0 * pi * pi * R * r * r, vMesh = tlsph::meshVolume(m);
+    EXPECT_NEAR(vMesh / vExact, 1.0, 0.05); // 30 x 15 quads inscribed in the tube: 0.964
+    auto const pts = tlsph::fillMesh(m, dx, 0.0, 1);
+    double const v = double(pts.size()) * dx * dx * dx;
+    std::printf("[mesh] torus: %zu particles, N dx^3 / V_mesh = %.4f, V_mesh / V_exact = %.4f\n",
+                pts.size(), v / vMesh, vMesh / vExact);
+    EXPECT_NEAR(v / vMesh, 1.0, 0.03);
+    for (auto const& p : pts)
+    {
+        double const rho = std::sqrt(p[0] * p[0] + p[1] * p[1]);
+        ASSERT_GT(rho, R - r - dx) << "a particle in the hole";
+        ASSERT_LT(std::hypot(rho - R, p[2]), r + dx) << "a particle outside the tube";
+    }
+}
+
+TEST(Mesh, BadMeshesAreNamedWithTheirDefect)
+{
+    auto const open = tlsph::meshDefects(tlsph::readTriangleMesh(meshFile("bad_open_box.stl")));
+    EXPECT_EQ(open.openEdges, 4); // the missing face's four sides
+    EXPECT_NE(open.describe().find("4 open edge(s), the first at ("), std::string::npos) << open.describe();
+    auto const flipped = tlsph::meshDefects(tlsph::readTriangleMesh(meshFile("bad_flipped_triangle.stl")));
+    EXPECT_EQ(flipped.misorientedEdges, 3); // the turned triangle's three edges
+    EXPECT_EQ(flipped.openEdges, 0);
+    auto const flat = tlsph::readTriangleMesh(meshFile("bad_flat.stl"));
+    EXPECT_TRUE(tlsph::meshDefects(flat).ok()); // closed and consistent ...
+    EXPECT_EQ(tlsph::meshVolume(flat), 0.0);    // ... but no volume
+    EXPECT_THROW(tlsph::readTriangleMesh(meshFile("bad_not_a_mesh.stl")), std::runtime_error);
+    EXPECT_THROW(tlsph::readTriangleMesh(meshFile("no_such_file.stl")), std::runtime_error);
+}
+} // namespace
