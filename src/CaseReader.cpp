@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace tlsph
@@ -60,6 +61,69 @@ std::string didYouMean(std::string const& word, std::vector<std::string> const& 
     return bestDistance <= limit ? best : "";
 }
 
+namespace
+{
+std::string lineOf(YAML::Node const& n)
+{
+    return std::to_string(n.Mark().line + 1);
+}
+
+std::string lineAndColumnOf(YAML::Node const& n)
+{
+    return "line " + lineOf(n) + ", column " + std::to_string(n.Mark().column + 1);
+}
+
+// yaml-cpp keeps every entry of a map with a repeated key (lookups return the first), so a
+// repeated key is found by walking the tree. Reported at the second occurrence.
+void rejectDuplicateKeys(YAML::Node const& n, std::string const& file, std::string const& path)
+{
+    if (n.IsSequence())
+        for (std::size_t i = 0; i < n.size(); ++i)
+            rejectDuplicateKeys(n[i], file, path + "[" + std::to_string(i) + "]");
+    if (!n.IsMap())
+        return;
+    std::map<std::string, YAML::Node> seen;
+    for (auto it = n.begin(); it != n.end(); ++it)
+    {
+        std::string const key = it->first.IsScalar() ? it->first.Scalar() : "";
+        std::string const keyPath = path.empty() ? key : path + "." + key;
+        auto const [first, inserted] = seen.emplace(key, it->first);
+        if (!inserted)
+        {
+            auto const m = it->first.Mark();
+            throw CaseError(file + ":" + std::to_string(m.line + 1) + ":" +
+                            std::to_string(m.column + 1) + ": key '" + keyPath +
+                            "' appears twice in the same map (first at " +
+                            lineAndColumnOf(first->second) +
+                            "): found a duplicate key, expected each key at most once (remove "
+                            "one of them)");
+        }
+        rejectDuplicateKeys(it->second, file, keyPath);
+    }
+}
+
+// The line (1-based) where the second document of `file` begins: its '---' marker, or else
+// the first line of its content.
+int secondDocumentLine(std::string const& file, YAML::Node const& second)
+{
+    std::ifstream in(file);
+    std::vector<std::string> lines;
+    for (std::string l; std::getline(in, l);)
+        lines.push_back(l);
+    int const content = std::min(int(lines.size()) - 1, std::max(0, second.Mark().line));
+    for (int l = content; l >= 0; --l)
+    {
+        std::string const& text = lines[std::size_t(l)];
+        if (text.rfind("---", 0) == 0)
+            return l + 1;
+        bool const blank = text.find_first_not_of(" \t\r") == std::string::npos;
+        if (l != content && !blank && text[text.find_first_not_of(" \t")] != '#')
+            break;
+    }
+    return content + 1;
+}
+} // namespace
+
 CaseNode CaseNode::load(std::string const& file)
 {
     std::ifstream in(file);
@@ -67,10 +131,24 @@ CaseNode CaseNode::load(std::string const& file)
         throw CaseError(file + ": cannot open the case file");
     try
     {
-        YAML::Node root = YAML::Load(in);
+        std::vector<YAML::Node> const documents = YAML::LoadAll(in);
+        YAML::Node const root = documents.empty() ? YAML::Node() : documents.front();
         if (!root.IsMap())
             throw CaseError(file + ":1:1: the case file must be a YAML map of keys (found " +
                             describeNode(root) + ")");
+        if (documents.size() > 1)
+        {
+            YAML::Node const& second = documents[1];
+            std::string const held = second.IsMap() && second.size() > 0
+                                         ? "holding key '" + second.begin()->first.Scalar() +
+                                               "' at line " + lineOf(second.begin()->first)
+                                         : "holding " + describeNode(second);
+            throw CaseError(file + ":" + std::to_string(secondDocumentLine(file, second)) +
+                            ":1: found a second YAML document (" + held +
+                            ", which would be ignored), expected one document per case file: "
+                            "remove this '---' line and merge the keys into the first document");
+        }
+        rejectDuplicateKeys(root, file, "");
         return CaseNode(root, file, "");
     }
     catch (YAML::Exception const& e)

@@ -1,0 +1,14 @@
+# expect: key 'time' appears twice | first at line 11 | expected each key at most once
+problem: dynamics
+dimension: 1
+bodies:
+  - name: bar
+    shape: box
+    min: [0.0]
+    max: [0.01]
+    spacing: 0.001
+    material: steel_elastic
+time:
+  end_time: 1.0e-6
+time:  #<<
+  end_time: 2.0e-6
