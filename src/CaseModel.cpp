@@ -198,6 +198,7 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
         "momentum", "viscosity", "hourglass",  "jitter"};
     CaseBody b;
     b.where = n.where();
+    b.path = n.path();
     if (!n.yaml().IsMap())
         n.failHere("expected a map of body keys (name, shape, spacing, material, ...)");
     b.name = n.getString("name");
@@ -234,6 +235,7 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
     n.allowOnly(allowed);
 
     b.spacing = n.getDouble("spacing", CaseNode::positive());
+    b.spacingWhere = n.child("spacing").where();
     b.jitter = n.getDouble("jitter", 0.0, CaseNode::between(0.0, 0.3));
     if (b.shape == "box")
     {
@@ -263,6 +265,7 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
         if (!fs::exists(p))
             n.fail("file", "'" + f + "' (no such file: " + p.string() + ")", "a particle CSV file");
         b.file = p.string();
+        b.fileWhere = n.child("file").where();
     }
     b.velocity = toPoint(n.getVector("velocity", std::vector<double>(dim, 0.0)));
     b.materialParameters = parseMaterial(n, b.name, b.model.material);
@@ -549,6 +552,144 @@ DynamicsCase parseDynamicsCase(CaseNode const& root)
 
 namespace
 {
+// Data rows of a particle CSV file (non-blank lines after the header), counted without
+// storing them.
+double countParticleRows(std::string const& file)
+{
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);
+    double rows = 0.0;
+    while (std::getline(in, line))
+        rows += line.find_first_not_of(" \t\r") != std::string::npos;
+    return rows;
+}
+
+// Lattice points within a kernel support (2h = 2 hFactor dx) of an inner lattice point, itself
+// included: the reference pairs per particle (57 in 3D at h = 1.2 dx; 21 in 2D, 5 in 1D).
+double latticeNeighbours(int dim, double hFactor)
+{
+    double const r = 2.0 * hFactor;
+    int const m = int(std::floor(r));
+    int const reach[3] = {m, dim >= 2 ? m : 0, dim >= 3 ? m : 0};
+    double count = 0.0;
+    for (int i = -reach[0]; i <= reach[0]; ++i)
+        for (int j = -reach[1]; j <= reach[1]; ++j)
+            for (int k = -reach[2]; k <= reach[2]; ++k)
+                count += double(i * i + j * j + k * k) <= r * r;
+    return count;
+}
+
+// Memory per particle and per reference pair: the arrays the solver allocates, counted, plus the
+// host copies a run makes. Per particle 1.4 kB: the particle set's 24 fields (468 B, the list in
+// ParticleSet.hpp), the solver's own (Fnext, Fdot, B: 72 B each; radius, hourglass power,
+// Shepard sum: 8 B; hourglass force 24 B; status, CSR offset, body rows: 4 B: 276 B), the
+// gid-ordered host copy each output frame and checkpoint makes of the 468 B, and the host-side
+// ParticleBuilder (104 B). Per pair 72 B: neighbour index, reverse index, reverse reflection,
+// pair mask (4 B each), g and g_JI (24 B each), kernel value w (8 B). In 3D at h = 1.2 dx (57
+// pairs) that is 5.5 kB per particle; perf/README.md measured 2.9 kB of it (the arrays that
+// harness sums) at 10^6 particles. Not counted: contact search lists, mirror particles,
+// temporaries of the neighbour build and HDF5 buffers, so this is an estimate, not a bound.
+constexpr double bytesPerParticleBase = 1400.0; // 1316 B, rounded up
+constexpr double bytesPerPair = 72.0;
+// CSR positions are 32-bit (PairIndex).
+constexpr double maxPairs = 2147483647.0;
+constexpr double pi = 3.14159265358979323846;
+
+std::string formatCount(double n)
+{
+    return fmt::format("{:.3g}", n);
+}
+} // namespace
+
+BodySize estimateBodySize(CaseBody const& b, int dim)
+{
+    BodySize s;
+    s.pairsPerParticle = latticeNeighbours(dim, b.hFactor);
+    s.bytesPerParticle = bytesPerParticleBase + bytesPerPair * s.pairsPerParticle;
+    std::string const at = fmt::format(" at spacing {:.4g} m", b.spacing);
+    if (b.shape == "file")
+    {
+        s.latticePoints = s.particles = countParticleRows(b.file);
+        s.shape = "a particle file of " + formatCount(s.particles) + " rows";
+        return s;
+    }
+    Point3 lo = b.lo, hi = b.hi;
+    double keep = 1.0; // fraction of the bounding box the shape keeps
+    int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;
+    if (b.shape != "box")
+    {
+        for (int d = 0; d < dim; ++d)
+        {
+            lo[d] = b.center[d] - (d == along ? 0.0 : b.radius);
+            hi[d] = b.center[d] + (d == along ? b.length : b.radius);
+        }
+        keep = b.shape == "sphere" ? pi / 6.0 : pi / 4.0;
+    }
+    auto const cells = latticeCells(dim, lo, hi, b.spacing);
+    s.latticePoints = cells[0] * cells[1] * cells[2];
+    s.particles = std::max(1.0, keep * s.latticePoints);
+    std::string extent;
+    for (int d = 0; d < dim; ++d)
+        extent += fmt::format("{}{:.4g}", d == 0 ? "" : " x ", hi[d] - lo[d]);
+    s.shape =
+        (b.shape == "box" ? "a box of " : "a " + b.shape + " in a box of ") + extent + " m" + at;
+    return s;
+}
+
+void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit)
+{
+    double particles = 0.0, pairs = 0.0, bytes = 0.0;
+    std::vector<BodySize> sizes;
+    std::size_t largest = 0;
+    for (std::size_t b = 0; b < c.bodies.size(); ++b)
+    {
+        sizes.push_back(estimateBodySize(c.bodies[b], c.dim));
+        auto const& s = sizes.back();
+        particles += s.particles;
+        pairs += s.particles * s.pairsPerParticle;
+        bytes += s.particles * s.bytesPerParticle;
+        if (s.particles * s.bytesPerParticle >
+            sizes[largest].particles * sizes[largest].bytesPerParticle)
+            largest = b;
+    }
+    auto refuse = [&](std::size_t b, std::string const& found, std::string const& expected)
+    {
+        auto const& body = c.bodies[b];
+        auto const& s = sizes[b];
+        std::string const total =
+            c.bodies.size() > 1
+                ? fmt::format(" (all {} bodies: about {} particles, {})", c.bodies.size(),
+                              formatCount(particles), formatBytes(bytes))
+                : "";
+        throw CaseError(fmt::format(
+            "{}: key '{}.spacing': body '{}' would have about {} particles ({}) needing about {} "
+            "({} per particle at {:.0f} neighbours){}: found {}, expected {}",
+            body.spacingWhere, body.path, body.name, formatCount(s.particles), s.shape,
+            formatBytes(s.particles * s.bytesPerParticle), formatBytes(s.bytesPerParticle),
+            s.pairsPerParticle, total, found, expected));
+    };
+    std::string const smaller = "a larger spacing or a smaller body";
+    for (std::size_t b = 0; b < c.bodies.size(); ++b)
+        if (!(sizes[b].latticePoints <= maxLatticePoints))
+            refuse(b, fmt::format("{} lattice points", formatCount(sizes[b].latticePoints)),
+                   fmt::format("at most {:.0f} (32-bit particle indices): {}", maxLatticePoints,
+                               smaller));
+    if (!(particles <= maxLatticePoints))
+        refuse(
+            largest, fmt::format("{} particles in all", formatCount(particles)),
+            fmt::format("at most {:.0f} (32-bit particle indices): {}", maxLatticePoints, smaller));
+    if (!(bytes <= limit.bytes))
+        refuse(largest,
+               fmt::format("more than the {} of {}", formatBytes(limit.bytes), limit.source),
+               "a case that fits: " + smaller);
+    if (!(pairs <= maxPairs))
+        refuse(largest, fmt::format("about {} particle pairs", formatCount(pairs)),
+               fmt::format("at most {:.0f} (32-bit pair indices): {}", maxPairs, smaller));
+}
+
+namespace
+{
 std::vector<Point3> fillBody(CaseBody const& b, int dim, std::vector<double>& volumes,
                              unsigned seed)
 {
@@ -706,8 +847,9 @@ void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb)
 }
 } // namespace
 
-ParticleBuilder buildParticles(DynamicsCase const& c)
+ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit)
 {
+    checkCaseSize(c, limit);
     ParticleBuilder pb(c.dim);
     for (std::size_t b = 0; b < c.bodies.size(); ++b)
     {

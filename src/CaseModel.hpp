@@ -3,6 +3,7 @@
 // the particles it builds. Every error is a CaseError naming file:line:col, the key, what was
 // found and what was expected.
 #include "CaseReader.hpp"
+#include "MemoryLimit.hpp"
 
 #include <tlsph/BodyModel.hpp>
 #include <tlsph/ParticleBuilder.hpp>
@@ -29,7 +30,8 @@ struct CaseRegion
 
 struct CaseBody
 {
-    std::string name, where;
+    std::string name, where, path;       // path: "bodies[i]"
+    std::string spacingWhere, fileWhere; // file:line:col of the `spacing` and `file` keys
     std::string shape;               // box, cylinder, sphere, file
     Point3 lo{0, 0, 0}, hi{0, 0, 0}; // box
     Point3 center{0, 0, 0};          // cylinder (centre of its base), sphere (centre)
@@ -106,9 +108,27 @@ struct DynamicsCase
 // Parses and validates a `problem: dynamics` case (materials included).
 DynamicsCase parseDynamicsCase(CaseNode const& root);
 
-// Fills the bodies with particles (insertion order = global id), applies the boundary
-// conditions and checks for empty bodies, empty boundary regions and overlapping bodies.
-ParticleBuilder buildParticles(DynamicsCase const& c);
+// What a body will cost, estimated from its shape and spacing (a CSV: its rows) before anything
+// is allocated. Computed in double: no count can overflow.
+struct BodySize
+{
+    double latticePoints = 0.0;    // points built: the lattice (the bounding box of a cylinder or
+                                   // sphere, cut afterwards), or the rows of a particle file
+    double particles = 0.0;        // particles the body keeps
+    double pairsPerParticle = 0.0; // reference neighbours of an inner lattice particle, self too
+    double bytesPerParticle = 0.0;
+    std::string shape; // for messages: "a box of 1 x 0.5 m at spacing 0.001 m"
+};
+BodySize estimateBodySize(CaseBody const& b, int dim);
+
+// Refuses a case whose bodies need more particles or particle pairs than the 32-bit indices
+// address, or more memory than `limit`; the error names the largest body's `spacing` line.
+void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit);
+
+// Checks the size (checkCaseSize), fills the bodies with particles (insertion order = global
+// id), applies the boundary conditions and checks for empty bodies, empty boundary regions,
+// overlapping bodies and particle files with non-finite, duplicated or isolated points.
+ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit = memoryLimit());
 
 SolverSettings solverSettings(DynamicsCase const& c);
 std::vector<BodyModel> bodyModels(DynamicsCase const& c);

@@ -284,7 +284,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 {
     std::ostream& log = options.log ? *options.log : std::cout;
     auto const c = parseDynamicsCase(root);
-    auto const pb = buildParticles(c);
+    auto const pb = buildParticles(c, memoryLimit(options.maxMemory));
 
     // Restart: which checkpoint, and which folder.
     std::string restartFile;
@@ -591,10 +591,10 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     return summary;
 }
 
-std::string checkDynamicsCase(CaseNode const& root)
+std::string checkDynamicsCase(CaseNode const& root, double maxMemory)
 {
     auto const c = parseDynamicsCase(root);
-    auto const pb = buildParticles(c);
+    auto const pb = buildParticles(c, memoryLimit(maxMemory));
     std::vector<long> perBody(c.bodies.size(), 0), constrained(c.bodies.size(), 0);
     for (std::size_t i = 0; i < pb.size(); ++i)
     {

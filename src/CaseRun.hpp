@@ -14,6 +14,7 @@ struct RunOptions
     bool overwrite = false;
     std::string restart; // a checkpoint file, or a folder (its newest complete checkpoint)
     bool plot = true;    // run scripts/plot_timeseries.py at the end when matplotlib is there
+    double maxMemory = 0.0;      // bytes the case may need (0: the machine's available memory)
     std::ostream* log = nullptr; // progress and messages (default std::cout)
     bool progress = true;        // progress line / periodic log lines
     long abortAfterSteps =
@@ -33,8 +34,8 @@ struct RunSummary
 
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options);
 // Validates the case, builds it and summarises it (bodies, particles, neighbours, time step,
-// estimated steps, run time and memory) without running it.
-std::string checkDynamicsCase(CaseNode const& root);
+// estimated steps, run time and memory) without running it. `maxMemory` as in RunOptions.
+std::string checkDynamicsCase(CaseNode const& root, double maxMemory = 0.0);
 
 // Prepares an output folder: an existing, non-empty one needs `overwrite`.
 void prepareOutputDirectory(std::string const& dir, bool overwrite);

@@ -2,33 +2,63 @@
 // Regular particle lattices (host side): the building block of bodies made from primitives.
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace tlsph
 {
+// The most points latticeBox builds: particle indices are 32-bit (LocalIndex).
+constexpr double maxLatticePoints = 2147483647.0;
+
+// Cells per direction of the lattice latticeBox builds on [lo, hi) with spacing dx:
+// round((hi - lo) / dx), at least 1, unused dimensions 1. Computed in double, so a huge box or a
+// tiny dx gives a huge (or infinite) count rather than an overflow; the product is the number of
+// points.
+inline std::array<double, 3> latticeCells(int dim, std::array<double, 3> const& lo,
+                                          std::array<double, 3> const& hi, double dx)
+{
+    std::array<double, 3> n{1.0, 1.0, 1.0};
+    for (int d = 0; d < dim; ++d)
+    {
+        double const cells = std::floor((hi[d] - lo[d]) / dx + 0.5);
+        n[d] = cells < 1.0 ? 1.0 : cells; // NaN stays NaN
+    }
+    return n;
+}
+
 // Points of a square / cubic lattice of spacing dx filling the box [lo, hi) in `dim` dimensions,
 // at cell centres (lo + (k + 1/2) dx). Unused dimensions are 0. Optionally jittered by a uniform
-// random offset of up to `jitter` * dx per component (seeded, so reproducible).
+// random offset of up to `jitter` * dx per component (seeded, so reproducible). More than
+// maxLatticePoints points (or a non-finite count) is a std::length_error, thrown before anything
+// is allocated.
 inline std::vector<std::array<double, 3>> latticeBox(int dim, std::array<double, 3> lo,
                                                      std::array<double, 3> hi, double dx,
                                                      double jitter = 0.0, unsigned seed = 1)
 {
-    int n[3] = {1, 1, 1};
-    for (int d = 0; d < dim; ++d)
-        n[d] = std::max(1, int(std::floor((hi[d] - lo[d]) / dx + 0.5)));
+    std::array<double, 3> const cells = latticeCells(dim, lo, hi, dx);
+    double const total = cells[0] * cells[1] * cells[2];
+    if (!(total <= maxLatticePoints))
+        throw std::length_error("tlsph::latticeBox: " + std::to_string(total) +
+                                " points, more than the " + std::to_string(maxLatticePoints) +
+                                " a particle index can address");
+    std::int64_t const n[3] = {std::int64_t(cells[0]), std::int64_t(cells[1]),
+                               std::int64_t(cells[2])};
     std::vector<std::array<double, 3>> pts;
-    pts.reserve(std::size_t(n[0]) * n[1] * n[2]);
+    pts.reserve(std::size_t(n[0] * n[1] * n[2]));
     std::mt19937 gen(seed);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    for (int k = 0; k < n[2]; ++k)
-        for (int j = 0; j < n[1]; ++j)
-            for (int i = 0; i < n[0]; ++i)
+    for (std::int64_t k = 0; k < n[2]; ++k)
+        for (std::int64_t j = 0; j < n[1]; ++j)
+            for (std::int64_t i = 0; i < n[0]; ++i)
             {
-                int const c[3] = {i, j, k};
+                std::int64_t const c[3] = {i, j, k};
                 std::array<double, 3> p{0.0, 0.0, 0.0};
                 for (int d = 0; d < dim; ++d)
-                    p[d] = lo[d] + (c[d] + 0.5) * dx + (jitter > 0.0 ? jitter * dx * u(gen) : 0.0);
+                    p[d] = lo[d] + (double(c[d]) + 0.5) * dx +
+                           (jitter > 0.0 ? jitter * dx * u(gen) : 0.0);
                 pts.push_back(p);
             }
     return pts;

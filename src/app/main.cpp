@@ -1,11 +1,13 @@
 // The tlsph command: run or check a case file, print the build.
 //   tlsph run CASE [--output DIR] [--threads N] [--overwrite] [--restart FILE|DIR]
-//   tlsph check CASE
+//             [--max-memory BYTES] [--no-plot]
+//   tlsph check CASE [--threads N] [--max-memory BYTES]
 //   tlsph --version
 // Exit codes: 0 success, 1 bad input or I/O error (one line on stderr), 2 the run went unstable.
 #include "../CaseReader.hpp"
 #include "../CaseRun.hpp"
 #include "../GradientStudy.hpp"
+#include "../MemoryLimit.hpp"
 
 #include <tlsph/BuildInfo.hpp>
 #include <tlsph/KokkosCompat.hpp>
@@ -49,7 +51,7 @@ int runCase(std::string const& caseFile, tlsph::RunOptions const& options, int t
     }
     if (checkOnly)
     {
-        std::cout << tlsph::checkDynamicsCase(root);
+        std::cout << tlsph::checkDynamicsCase(root, options.maxMemory);
         return 0;
     }
     auto const summary = tlsph::runDynamicsCase(root, options);
@@ -70,6 +72,10 @@ int main(int argc, char* argv[])
     std::string caseFile;
     tlsph::RunOptions options;
     int threads = 0;
+    std::string maxMemory;
+    std::string const maxMemoryHelp =
+        "Refuse a case estimated to need more memory than BYTES (suffixes K, M, G, T: e.g. 8G; "
+        "default: the machine's available memory)";
     auto* run = app.add_subcommand("run", "Run a case file (see docs/case-format.md)");
     run->add_option("case", caseFile, "Case file (YAML)")->required()->check(CLI::ExistingFile);
     run->add_option("-o,--output", options.output,
@@ -84,10 +90,12 @@ int main(int argc, char* argv[])
     run->add_flag(
         "--no-plot", [&](std::int64_t) { options.plot = false; },
         "Do not draw the time-series plots");
+    run->add_option("--max-memory", maxMemory, maxMemoryHelp);
     auto* check =
         app.add_subcommand("check", "Validate a case file and summarise it without running");
     check->add_option("case", caseFile, "Case file (YAML)")->required()->check(CLI::ExistingFile);
     check->add_option("-t,--threads", threads, "Host threads for the timing estimate");
+    check->add_option("--max-memory", maxMemory, maxMemoryHelp);
 
     try
     {
@@ -99,6 +107,17 @@ int main(int argc, char* argv[])
     }
     try
     {
+        if (!maxMemory.empty())
+        {
+            try
+            {
+                options.maxMemory = tlsph::parseByteSize(maxMemory);
+            }
+            catch (std::invalid_argument const& e)
+            {
+                throw std::invalid_argument(std::string("--max-memory: ") + e.what());
+            }
+        }
         if (version)
         {
             KokkosSession kokkos(1);

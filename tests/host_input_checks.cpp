@@ -1,0 +1,180 @@
+// Input refused before it costs anything (tests/data/bad_cases holds the case files): the size
+// guard (lattice counts, the memory estimate, --max-memory), and the command's exit codes.
+#include "CaseModel.hpp"
+#include "MemoryLimit.hpp"
+
+#include <tlsph/Lattice.hpp>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+std::string scratchDir()
+{
+    auto const dir = fs::path(TLSPH_BINARY_DIR) / "test-output" / "host_input_checks";
+    fs::create_directories(dir);
+    return dir.string();
+}
+
+std::string writeFile(std::string const& name, std::string const& text)
+{
+    auto const path = scratchDir() + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string slurp(std::string const& path)
+{
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// Runs the tlsph command; returns its exit code, with its stdout and stderr.
+int command(std::string const& args, std::string& out, std::string& err)
+{
+    std::string const o = scratchDir() + "/cmd_out.txt", e = scratchDir() + "/cmd_err.txt";
+    int const rc =
+        std::system((std::string(TLSPH_EXE) + " " + args + " > " + o + " 2> " + e).c_str());
+    out = slurp(o);
+    err = slurp(e);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string badCase(std::string const& name)
+{
+    return std::string(TLSPH_SOURCE_DIR) + "/tests/data/bad_cases/" + name;
+}
+
+// A 1D steel bar of `cells` particles.
+std::string barCase(long cells)
+{
+    return "problem: dynamics\n"
+           "dimension: 1\n"
+           "bodies:\n"
+           "  - name: bar\n"
+           "    shape: box\n"
+           "    min: [0.0]\n"
+           "    max: [" +
+           std::to_string(cells) +
+           ".0e-3]\n"
+           "    spacing: 1.0e-3\n"
+           "    material: steel_elastic\n"
+           "time:\n"
+           "  end_time: 1.0e-7\n";
+}
+
+TEST(InputChecks, LatticeCountsAreComputedWithoutOverflowAndCapped)
+{
+    // 3e9 cells in 1D: an int count wrapped around to a handful of points.
+    auto const cells = tlsph::latticeCells(1, {0, 0, 0}, {3.0e9, 0, 0}, 1.0);
+    EXPECT_EQ(cells[0], 3.0e9);
+    EXPECT_THROW(tlsph::latticeBox(1, {0, 0, 0}, {3.0e9, 0, 0}, 1.0), std::length_error);
+    // 70000^2 = 4.9e9 in 2D (each direction fits an int, the product does not).
+    EXPECT_THROW(tlsph::latticeBox(2, {0, 0, 0}, {7.0e4, 7.0e4, 0}, 1.0), std::length_error);
+    EXPECT_THROW(tlsph::latticeBox(3, {0, 0, 0}, {1, 1, 1}, 1e-300), std::length_error);
+    auto const pts = tlsph::latticeBox(2, {0, 0, 0}, {3, 2, 0}, 1.0);
+    ASSERT_EQ(pts.size(), 6u);
+    EXPECT_EQ(pts.back()[0], 2.5);
+    EXPECT_EQ(pts.back()[1], 1.5);
+}
+
+TEST(InputChecks, ByteSizesTakeSuffixes)
+{
+    EXPECT_EQ(tlsph::parseByteSize("4096"), 4096.0);
+    EXPECT_EQ(tlsph::parseByteSize("8G"), 8.0 * 1024 * 1024 * 1024);
+    EXPECT_EQ(tlsph::parseByteSize("512M"), 512.0 * 1024 * 1024);
+    EXPECT_EQ(tlsph::parseByteSize("64k"), 64.0 * 1024);
+    EXPECT_EQ(tlsph::parseByteSize("1.5GiB"), 1.5 * 1024 * 1024 * 1024);
+    EXPECT_EQ(tlsph::parseByteSize("2TB"), 2.0 * 1024 * 1024 * 1024 * 1024);
+    for (char const* bad : {"", "abc", "0", "-1G", "8X", "8 G", "8GG", "inf", "nan"})
+        EXPECT_THROW(tlsph::parseByteSize(bad), std::invalid_argument) << bad;
+}
+
+TEST(InputChecks, BodySizeIsEstimatedFromShapeAndSpacing)
+{
+    auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(writeFile(
+        "shapes.yaml", "problem: dynamics\n"
+                       "dimension: 3\n"
+                       "bodies:\n"
+                       "  - {name: box, shape: box, min: [0, 0, 0], max: [0.01, 0.02, 0.03],\n"
+                       "     spacing: 0.001, material: steel_elastic}\n"
+                       "  - {name: ball, shape: sphere, center: [1, 0, 0], radius: 0.01,\n"
+                       "     spacing: 0.001, material: steel_elastic, h_factor: 1.5}\n"
+                       "time: {end_time: 1.0e-6}\n")));
+    auto const box = tlsph::estimateBodySize(c.bodies[0], 3);
+    EXPECT_EQ(box.latticePoints, 6000.0);
+    EXPECT_EQ(box.particles, 6000.0);
+    EXPECT_EQ(box.pairsPerParticle, 57.0); // |k| <= 2.4 on the integer lattice
+    EXPECT_NEAR(box.bytesPerParticle, 5504.0, 1e-9);
+    auto const ball = tlsph::estimateBodySize(c.bodies[1], 3);
+    EXPECT_EQ(ball.latticePoints, 8000.0); // its bounding box
+    EXPECT_NEAR(ball.particles, 8000.0 * 3.14159265358979 / 6.0, 1e-6);
+    EXPECT_EQ(ball.pairsPerParticle, 123.0); // |k| <= 3
+    // The estimate against what is built: the sphere keeps 4224 of its 8000 lattice points
+    // (estimated 4189).
+    auto const pb = tlsph::buildParticles(c);
+    EXPECT_EQ(pb.size(), 6000u + 4224u);
+}
+
+TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
+{
+    auto const file = writeFile("bar10000.yaml", barCase(10000));
+    auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(file));
+    // 10000 particles x 1.76 kB (5 pairs in 1D) = 17.6 MB.
+    try
+    {
+        tlsph::buildParticles(c, {1.0e6, "a test limit"});
+        FAIL() << "accepted";
+    }
+    catch (tlsph::CaseError const& e)
+    {
+        std::string const m = e.what();
+        EXPECT_EQ(m.rfind(file +
+                              ":8:14: key 'bodies[0].spacing': body 'bar' would have about 1e+04 "
+                              "particles (a box of 10 m at spacing 0.001 m) needing about 16.8 MiB",
+                          0),
+                  0u)
+            << m;
+        EXPECT_NE(m.find("found more than the 976.6 KiB of a test limit"), std::string::npos) << m;
+    }
+    EXPECT_EQ(tlsph::buildParticles(c, {1.0e8, "a test limit"}).size(), 10000u);
+
+    std::string out, err;
+    EXPECT_EQ(command("check " + file + " --max-memory 1M", out, err), 1);
+    EXPECT_NE(err.find("16.8 MiB"), std::string::npos) << err;
+    EXPECT_NE(err.find("the limit --max-memory gives"), std::string::npos) << err;
+    EXPECT_EQ(command("check " + file + " --max-memory 1G", out, err), 0) << err;
+    EXPECT_EQ(command("check " + file + " --max-memory 1Q", out, err), 1);
+    EXPECT_NE(err.find("--max-memory: found '1Q', expected a number of bytes"), std::string::npos)
+        << err;
+}
+
+TEST(InputChecks, HugeBodiesAreRefusedAtOnce)
+{
+    // Before: 37 s and 6.9 GB until std::bad_alloc (2e8 particles), or a 24 TB mapping.
+    for (char const* name :
+         {"huge_body.yaml", "huge_body_index_limit.yaml", "lattice_count_overflow.yaml"})
+    {
+        SCOPED_TRACE(name);
+        std::string out, err;
+        auto const t0 = std::chrono::steady_clock::now();
+        EXPECT_EQ(command("check " + badCase(name), out, err), 1);
+        double const seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        EXPECT_LT(seconds, 10.0);
+        EXPECT_NE(err.find("key 'bodies[0].spacing'"), std::string::npos) << err;
+        EXPECT_EQ(err.find("bad_alloc"), std::string::npos) << err;
+    }
+}
+} // namespace
