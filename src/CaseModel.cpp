@@ -690,6 +690,206 @@ void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit)
 
 namespace
 {
+// A particle file's errors name the case file's `file` key and the CSV file's line.
+[[noreturn]] void failParticleFile(CaseBody const& b, int line, std::string const& message)
+{
+    throw CaseError(
+        fmt::format("{}: key '{}.file': {}:{}: {}", b.fileWhere, b.path, b.file, line, message));
+}
+
+// Points binned into cubic cells (hashed, so any coordinates do: cell indices stay doubles).
+class PointGrid
+{
+  public:
+    PointGrid(std::vector<Point3> const& points, int dim, double cell)
+        : points_(points), dim_(dim), cell_(cell)
+    {
+        for (std::size_t i = 0; i < points.size(); ++i)
+            cells_[cellOf(points[i])].push_back(i);
+    }
+
+    // Calls f(j) for the points j != i in the 3^dim cells around point i, until f returns true.
+    template <class F>
+    bool anyNear(std::size_t i, F f) const
+    {
+        Cell const c = cellOf(points_[i]);
+        int const r[3] = {1, dim_ >= 2 ? 1 : 0, dim_ >= 3 ? 1 : 0};
+        for (int a = -r[0]; a <= r[0]; ++a)
+            for (int b = -r[1]; b <= r[1]; ++b)
+                for (int e = -r[2]; e <= r[2]; ++e)
+                {
+                    auto const it = cells_.find({c[0] + a, c[1] + b, c[2] + e});
+                    if (it == cells_.end())
+                        continue;
+                    for (std::size_t j : it->second)
+                        if (j != i && f(j))
+                            return true;
+                }
+        return false;
+    }
+
+  private:
+    using Cell = std::array<double, 3>;
+    struct CellHash
+    {
+        std::size_t operator()(Cell const& c) const
+        {
+            std::hash<double> h;
+            return h(c[0]) ^ (h(c[1]) * 0x9e3779b97f4a7c15ULL) ^ (h(c[2]) * 0xc2b2ae3d27d4eb4fULL);
+        }
+    };
+    Cell cellOf(Point3 const& p) const
+    {
+        return {std::floor(p[0] / cell_), std::floor(p[1] / cell_), std::floor(p[2] / cell_)};
+    }
+    std::vector<Point3> const& points_;
+    int dim_;
+    double cell_;
+    std::unordered_map<Cell, std::vector<std::size_t>, CellHash> cells_;
+};
+
+double distance(Point3 const& a, Point3 const& b)
+{
+    return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                     (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+std::string formatPoint(Point3 const& p, int dim)
+{
+    std::string out = "(";
+    for (int d = 0; d < dim; ++d)
+        out += fmt::format("{}{:.6g}", d == 0 ? "" : ", ", p[d]);
+    return out + ")";
+}
+
+// A particle file's points: no two closer than 1e-6 of the spacing (a repeated row), and none
+// without another point within 3 kernel radii (3 x 2h: a stray point, a typo or other units,
+// that would have no neighbours and blow up the neighbour search's bounding box).
+void checkParticleCloud(CaseBody const& b, int dim, std::vector<Point3> const& points,
+                        std::vector<int> const& lines)
+{
+    double const same = 1e-6 * b.spacing;
+    PointGrid const fine(points, dim, b.spacing);
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+        std::size_t other = i;
+        bool const repeated = fine.anyNear(i,
+                                           [&](std::size_t j)
+                                           {
+                                               other = j;
+                                               return distance(points[i], points[j]) < same;
+                                           });
+        if (repeated && lines[other] < lines[i]) // reported at the second of the two rows
+            failParticleFile(b, lines[i],
+                             fmt::format("found the point {} again ({} of line {}, {:.3g} m away), "
+                                         "expected points at least 1e-6 of the spacing ({:.3g} m) "
+                                         "apart: remove the repeated row",
+                                         formatPoint(points[i], dim),
+                                         formatPoint(points[other], dim), lines[other],
+                                         distance(points[i], points[other]), same));
+    }
+    if (points.size() < 2)
+        return;
+    double const reach = 3.0 * 2.0 * b.hFactor * b.spacing;
+    PointGrid const coarse(points, dim, reach);
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (!coarse.anyNear(i,
+                            [&](std::size_t j) { return distance(points[i], points[j]) <= reach; }))
+            failParticleFile(
+                b, lines[i],
+                fmt::format("found the point {} with no other point within 3 kernel radii "
+                            "(3 x 2h = {:.4g} m), expected every point near the rest of the body "
+                            "(a stray row, a typo, or a coordinate in other units?)",
+                            formatPoint(points[i], dim), reach));
+}
+
+// A particle CSV file: a header naming the columns x (y, z) and optionally volume, then one
+// finite point per row.
+std::vector<Point3> readParticleFile(CaseBody const& b, int dim, std::vector<double>& volumes)
+{
+    std::ifstream in(b.file);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> cols;
+    {
+        std::stringstream ss(line);
+        std::string c;
+        while (std::getline(ss, c, ','))
+        {
+            c.erase(std::remove_if(c.begin(), c.end(),
+                                   [](char ch) { return std::isspace((unsigned char)ch); }),
+                    c.end());
+            cols.push_back(c);
+        }
+    }
+    int col[3] = {-1, -1, -1}, volCol = -1;
+    for (std::size_t k = 0; k < cols.size(); ++k)
+    {
+        if (axisIndex(cols[k]) >= 0)
+            col[axisIndex(cols[k])] = int(k);
+        if (cols[k] == "volume")
+            volCol = int(k);
+    }
+    for (int d = 0; d < dim; ++d)
+        if (col[d] < 0)
+            failParticleFile(b, 1,
+                             fmt::format("the header needs a column '{}' (found: {}; expected "
+                                         "x{}{}[,volume])",
+                                         axisNames[d], line, dim > 1 ? ",y" : "",
+                                         dim > 2 ? ",z" : ""));
+    std::vector<Point3> pts;
+    std::vector<int> lines;
+    int lineNo = 1;
+    while (std::getline(in, line))
+    {
+        ++lineNo;
+        if (line.find_first_not_of(" \t\r") == std::string::npos)
+            continue;
+        std::vector<double> vals;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ','))
+        {
+            try
+            {
+                std::size_t pos = 0;
+                vals.push_back(std::stod(cell, &pos));
+            }
+            catch (...)
+            {
+                failParticleFile(
+                    b, lineNo, fmt::format("found '{}', expected a number in every column", cell));
+            }
+            if (!std::isfinite(vals.back()))
+                failParticleFile(
+                    b, lineNo,
+                    fmt::format("found {} = {}, expected a finite number in every column",
+                                vals.size() <= cols.size()
+                                    ? cols[vals.size() - 1]
+                                    : "column " + std::to_string(vals.size()),
+                                vals.back()));
+        }
+        if (vals.size() != cols.size())
+            failParticleFile(b, lineNo,
+                             fmt::format("found {} values, expected {} (one per header column)",
+                                         vals.size(), cols.size()));
+        Point3 p{0, 0, 0};
+        for (int d = 0; d < dim; ++d)
+            p[d] = vals[col[d]];
+        pts.push_back(p);
+        lines.push_back(lineNo);
+        if (volCol >= 0)
+        {
+            if (!(vals[volCol] > 0.0))
+                failParticleFile(
+                    b, lineNo, fmt::format("found volume {}, expected a number > 0", vals[volCol]));
+            volumes.push_back(vals[volCol]);
+        }
+    }
+    checkParticleCloud(b, dim, pts, lines);
+    return pts;
+}
+
 std::vector<Point3> fillBody(CaseBody const& b, int dim, std::vector<double>& volumes,
                              unsigned seed)
 {
@@ -697,77 +897,7 @@ std::vector<Point3> fillBody(CaseBody const& b, int dim, std::vector<double>& vo
     if (b.shape == "box")
         return latticeBox(dim, b.lo, b.hi, dx, b.jitter, seed);
     if (b.shape == "file")
-    {
-        std::ifstream in(b.file);
-        std::string line;
-        std::getline(in, line);
-        std::vector<std::string> cols;
-        {
-            std::stringstream ss(line);
-            std::string c;
-            while (std::getline(ss, c, ','))
-            {
-                c.erase(std::remove_if(c.begin(), c.end(),
-                                       [](char ch) { return std::isspace((unsigned char)ch); }),
-                        c.end());
-                cols.push_back(c);
-            }
-        }
-        int col[3] = {-1, -1, -1}, volCol = -1;
-        for (std::size_t k = 0; k < cols.size(); ++k)
-        {
-            if (axisIndex(cols[k]) >= 0)
-                col[axisIndex(cols[k])] = int(k);
-            if (cols[k] == "volume")
-                volCol = int(k);
-        }
-        for (int d = 0; d < dim; ++d)
-            if (col[d] < 0)
-                throw CaseError(b.file + ":1:1: the particle file's header needs a column '" +
-                                axisNames[d] + "' (found: " + line + "; expected x" +
-                                (dim > 1 ? ",y" : "") + (dim > 2 ? ",z" : "") + "[,volume])");
-        std::vector<Point3> pts;
-        int lineNo = 1;
-        while (std::getline(in, line))
-        {
-            ++lineNo;
-            if (line.find_first_not_of(" \t\r") == std::string::npos)
-                continue;
-            std::vector<double> vals;
-            std::stringstream ss(line);
-            std::string cell;
-            while (std::getline(ss, cell, ','))
-            {
-                try
-                {
-                    std::size_t pos = 0;
-                    vals.push_back(std::stod(cell, &pos));
-                }
-                catch (...)
-                {
-                    throw CaseError(
-                        fmt::format("{}:{}: found '{}', expected a number in every column", b.file,
-                                    lineNo, cell));
-                }
-            }
-            if (vals.size() != cols.size())
-                throw CaseError(
-                    fmt::format("{}:{}: found {} values, expected {} (one per header column)",
-                                b.file, lineNo, vals.size(), cols.size()));
-            Point3 p{0, 0, 0};
-            for (int d = 0; d < dim; ++d)
-                p[d] = vals[col[d]];
-            pts.push_back(p);
-            if (volCol >= 0)
-            {
-                if (!(vals[volCol] > 0.0))
-                    throw CaseError(fmt::format("{}:{}: found volume {}, expected a number > 0",
-                                                b.file, lineNo, vals[volCol]));
-                volumes.push_back(vals[volCol]);
-            }
-        }
-        return pts;
-    }
+        return readParticleFile(b, dim, volumes);
     // Cylinder / sphere: a lattice over the bounding box, cut to the shape.
     Point3 lo = b.center, hi = b.center;
     int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;

@@ -160,6 +160,43 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
         << err;
 }
 
+TEST(InputChecks, ParticleFileStrayPointRuleIsThreeKernelRadii)
+{
+    // A 2D 4 x 4 cloud at spacing 1 mm, h = 1.2 mm: 3 kernel radii = 7.2 mm. One more point at
+    // 7.0 mm from its nearest neighbour is kept, at 7.5 mm it is refused.
+    auto build = [&](double gap)
+    {
+        std::string csv = "x,y\n";
+        for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 4; ++i)
+                csv += std::to_string((i + 0.5) * 1e-3) + "," + std::to_string((j + 0.5) * 1e-3) +
+                       "\n";
+        csv += std::to_string(3.5e-3 + gap) + ",0.0005\n";
+        writeFile("stray.csv", csv);
+        auto const file =
+            writeFile("stray.yaml", "problem: dynamics\n"
+                                    "dimension: 2\n"
+                                    "bodies:\n"
+                                    "  - {name: cloud, shape: file, file: stray.csv,\n"
+                                    "     spacing: 0.001, material: steel_elastic}\n"
+                                    "time: {end_time: 1.0e-6}\n");
+        return tlsph::buildParticles(tlsph::parseDynamicsCase(tlsph::CaseNode::load(file))).size();
+    };
+    EXPECT_EQ(build(7.0e-3), 17u);
+    try
+    {
+        build(7.5e-3);
+        FAIL() << "accepted";
+    }
+    catch (tlsph::CaseError const& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("stray.csv:18: found the point (0.011, 0.0005) with "
+                                             "no other point within 3 kernel radii"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
 TEST(InputChecks, HugeBodiesAreRefusedAtOnce)
 {
     // Before: 37 s and 6.9 GB until std::bad_alloc (2e8 particles), or a 24 TB mapping.
