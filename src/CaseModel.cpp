@@ -346,6 +346,7 @@ CaseProbe parseProbe(CaseNode const& n, int dim, std::vector<CaseProbe> const& e
 {
     CaseProbe p;
     p.where = n.where();
+    p.path = n.path();
     if (!n.yaml().IsMap())
         n.failHere("expected a map (name, quantity, at or region)");
     n.allowOnly({"name", "quantity", "at", "region", "arrival_from", "expected"});
@@ -363,11 +364,15 @@ CaseProbe parseProbe(CaseNode const& n, int dim, std::vector<CaseProbe> const& e
                    ", expected exactly one of 'at' (the particle nearest a point) or 'region' (an "
                    "average over a box)");
     if (n.has("at"))
+    {
         p.point = toPoint(n.getVector("at", dim));
+        p.keyWhere = n.child("at").where();
+    }
     else
     {
         p.atPoint = false;
         p.region = parseRegion(n, "region", dim);
+        p.keyWhere = n.child("region").where();
     }
     if (n.has("arrival_from"))
         p.arrivalFrom = toPoint(n.getVector("arrival_from", dim));
@@ -1103,6 +1108,14 @@ std::vector<long> probeParticles(CaseProbe const& p, ParticleBuilder const& b)
                 bi = long(i);
             }
         }
+        double const support = bi >= 0 ? 2.0 * b.h[std::size_t(bi)] : 0.0;
+        if (bi < 0 || std::sqrt(best) > support)
+            throw CaseError(fmt::format(
+                "{}: key '{}.at': probe '{}' at {} is {:.4g} m from the nearest particle (global "
+                "id {} at {}), found a point outside the bodies, expected one within a kernel "
+                "support (2h = {:.4g} m) of a particle",
+                p.keyWhere, p.path, p.name, formatPoint(p.point, b.dim), std::sqrt(best), bi,
+                formatPoint(b.X[std::size_t(bi)], b.dim), support));
         out.push_back(bi);
         return out;
     }
@@ -1110,10 +1123,15 @@ std::vector<long> probeParticles(CaseProbe const& p, ParticleBuilder const& b)
         if (p.region.contains(b.X[i], b.body[i], b.dim))
             out.push_back(long(i));
     if (out.empty())
-        throw CaseError(p.where + ": probe '" + p.name +
-                        "': key 'region' holds no particles (found an empty box, expected one that "
-                        "holds reference "
-                        "positions of particles)");
+        throw CaseError(p.keyWhere + ": key '" + p.path + ".region': probe '" + p.name +
+                        "' holds no particles (found an empty box, expected one that holds "
+                        "reference positions of particles)");
     return out;
+}
+
+void validateBeforeRun(DynamicsCase const& c, ParticleBuilder const& pb)
+{
+    for (auto const& p : c.probes)
+        probeParticles(p, pb);
 }
 } // namespace tlsph

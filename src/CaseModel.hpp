@@ -57,6 +57,7 @@ struct CaseBoundary
 struct CaseProbe
 {
     std::string name, quantity, where;
+    std::string path, keyWhere; // "probes[k]"; file:line:col of its `at` or `region`
     bool atPoint = true;
     Point3 point{0, 0, 0};
     CaseRegion region;
@@ -137,6 +138,12 @@ std::vector<BodyModel> bodyModels(DynamicsCase const& c);
 std::vector<std::string> outputFieldNames();
 std::vector<std::string> probeQuantityNames();
 
-// Global ids of the particles a probe reads: the nearest one or those in its region.
+// Global ids of the particles a probe reads: the nearest one or those in its region. A point
+// farther than a kernel support (2h) from every particle, or a region without particles, is an
+// error.
 std::vector<long> probeParticles(CaseProbe const& p, ParticleBuilder const& b);
+
+// The checks on the built particles that `run` needs before its first step and `check` must
+// make too (every probe finds its particles).
+void validateBeforeRun(DynamicsCase const& c, ParticleBuilder const& pb);
 } // namespace tlsph

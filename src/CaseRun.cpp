@@ -285,6 +285,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     std::ostream& log = options.log ? *options.log : std::cout;
     auto const c = parseDynamicsCase(root);
     auto const pb = buildParticles(c, memoryLimit(options.maxMemory));
+    validateBeforeRun(c, pb);
 
     // Restart: which checkpoint, and which folder.
     std::string restartFile;
@@ -595,6 +596,7 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory)
 {
     auto const c = parseDynamicsCase(root);
     auto const pb = buildParticles(c, memoryLimit(maxMemory));
+    validateBeforeRun(c, pb);
     std::vector<long> perBody(c.bodies.size(), 0), constrained(c.bodies.size(), 0);
     for (std::size_t i = 0; i < pb.size(); ++i)
     {

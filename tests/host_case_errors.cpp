@@ -48,7 +48,7 @@ Expectation expectationsOf(std::string const& path)
     return e;
 }
 
-// What `tlsph run` and `tlsph check` do before running: load, problem, parse, build.
+// What `tlsph run` and `tlsph check` do before running: load, problem, parse, build, validate.
 std::string errorOf(std::string const& path)
 {
     try
@@ -56,7 +56,7 @@ std::string errorOf(std::string const& path)
         auto const root = tlsph::CaseNode::load(path);
         root.getChoice("problem", {"dynamics", "gradient_1d"}, std::string("dynamics"));
         auto const c = tlsph::parseDynamicsCase(root);
-        tlsph::buildParticles(c);
+        tlsph::validateBeforeRun(c, tlsph::buildParticles(c));
     }
     catch (tlsph::CaseError const& e)
     {

@@ -197,6 +197,25 @@ TEST(InputChecks, ParticleFileStrayPointRuleIsThreeKernelRadii)
     }
 }
 
+TEST(InputChecks, CheckAndRunRefuseTheSameProbes)
+{
+    // Before: `check` said OK to both, `run` failed on the empty region after making its output
+    // folder and silently probed the particle 0.49 m away.
+    for (char const* name : {"probe_region_empty.yaml", "probe_at_outside_body.yaml"})
+    {
+        SCOPED_TRACE(name);
+        std::string out, err;
+        EXPECT_EQ(command("check " + badCase(name), out, err), 1);
+        std::string const checkError = err;
+        EXPECT_NE(checkError.find("key 'probes[0]."), std::string::npos) << checkError;
+        auto const dir = scratchDir() + "/probe_run";
+        fs::remove_all(dir);
+        EXPECT_EQ(command("run " + badCase(name) + " --no-plot --output " + dir, out, err), 1);
+        EXPECT_EQ(err, checkError);
+        EXPECT_FALSE(fs::exists(dir)) << "run wrote its output folder before refusing";
+    }
+}
+
 TEST(InputChecks, HugeBodiesAreRefusedAtOnce)
 {
     // Before: 37 s and 6.9 GB until std::bad_alloc (2e8 particles), or a 24 TB mapping.
