@@ -216,6 +216,46 @@ TEST(InputChecks, CheckAndRunRefuseTheSameProbes)
     }
 }
 
+TEST(InputChecks, BadArgumentsExitWithOneAndOneLine)
+{
+    // Before: CLI11's own codes 104-109 and a second line, and --threads 0 / -1 meant all cores.
+    std::string const good = writeFile("bar10.yaml", barCase(10));
+    std::string const dir = std::string(TLSPH_SOURCE_DIR) + "/cases";
+    struct Case
+    {
+        std::string args, reason;
+    };
+    for (Case const& k : std::vector<Case>{
+             {"check " + dir, "case: File is actually a directory: " + dir},
+             {"run " + dir + "/no_such_case.yaml", "File does not exist"},
+             {"check " + good + " --bogus", "The following argument was not expected: --bogus"},
+             {"run", "case is required"},
+             {"check " + good + " --threads abc",
+              "--threads: found 'abc', expected a positive whole number"},
+             {"run " + good + " --threads 0",
+              "--threads: found '0', expected a positive whole number"},
+             {"check " + good + " --threads -1",
+              "--threads: found '-1', expected a positive whole number"},
+             {"check " + good + " --threads=2.5",
+              "--threads: found '2.5', expected a positive whole number"},
+         })
+    {
+        SCOPED_TRACE(k.args);
+        std::string out, err;
+        EXPECT_EQ(command(k.args, out, err), 1);
+        EXPECT_EQ(err.rfind("tlsph: error: ", 0), 0u) << err;
+        EXPECT_NE(err.find(k.reason), std::string::npos) << err;
+        ASSERT_FALSE(err.empty());
+        EXPECT_EQ(err.find('\n'), err.size() - 1) << "one line: " << err;
+    }
+    std::string out, err;
+    EXPECT_EQ(command("--help", out, err), 0);
+    EXPECT_NE(out.find("Usage"), std::string::npos) << out;
+    EXPECT_EQ(command("run --help", out, err), 0);
+    EXPECT_NE(out.find("--max-memory"), std::string::npos) << out;
+    EXPECT_EQ(command("check " + good + " --threads 1", out, err), 0) << err;
+}
+
 TEST(InputChecks, HugeBodiesAreRefusedAtOnce)
 {
     // Before: 37 s and 6.9 GB until std::bad_alloc (2e8 particles), or a 24 TB mapping.

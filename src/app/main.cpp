@@ -80,8 +80,26 @@ int main(int argc, char* argv[])
     run->add_option("case", caseFile, "Case file (YAML)")->required()->check(CLI::ExistingFile);
     run->add_option("-o,--output", options.output,
                     "Output folder (default: output; on --restart, the checkpoint's folder)");
-    run->add_option("-t,--threads", threads,
-                    "Host threads (default: OMP_NUM_THREADS or all cores)");
+    CLI::Validator const positiveThreads(
+        [](std::string& text)
+        {
+            std::size_t end = 0;
+            long value = 0;
+            try
+            {
+                value = std::stol(text, &end);
+            }
+            catch (std::exception const&)
+            {
+                end = 0;
+            }
+            return end == text.size() && value >= 1 && value <= 1 << 20
+                       ? std::string()
+                       : "found '" + text + "', expected a positive whole number of threads";
+        },
+        "N >= 1");
+    run->add_option("-t,--threads", threads, "Host threads (default: OMP_NUM_THREADS or all cores)")
+        ->check(positiveThreads);
     run->add_flag("--overwrite", options.overwrite,
                   "Allow writing into an existing, non-empty output folder");
     run->add_option(
@@ -94,7 +112,8 @@ int main(int argc, char* argv[])
     auto* check =
         app.add_subcommand("check", "Validate a case file and summarise it without running");
     check->add_option("case", caseFile, "Case file (YAML)")->required()->check(CLI::ExistingFile);
-    check->add_option("-t,--threads", threads, "Host threads for the timing estimate");
+    check->add_option("-t,--threads", threads, "Host threads for the timing estimate")
+        ->check(positiveThreads);
     check->add_option("--max-memory", maxMemory, maxMemoryHelp);
 
     try
@@ -103,7 +122,11 @@ int main(int argc, char* argv[])
     }
     catch (CLI::ParseError const& e)
     {
-        return app.exit(e);
+        if (e.get_exit_code() == 0) // --help
+            return app.exit(e);
+        // Bad arguments are bad input: exit code 1 and one line, as for a bad case file.
+        std::cerr << "tlsph: error: " << e.what() << " (see tlsph --help)\n";
+        return 1;
     }
     try
     {
