@@ -1,5 +1,6 @@
 // Input refused before it costs anything (tests/data/bad_cases holds the case files): the size
-// guard (lattice counts, the memory estimate, --max-memory), and the command's exit codes.
+// guard (lattice counts, the memory estimate, --max-memory), particle files, probes, the
+// command's exit codes and its first line of output.
 #include "CaseModel.hpp"
 #include "MemoryLimit.hpp"
 
@@ -40,12 +41,14 @@ std::string slurp(std::string const& path)
     return ss.str();
 }
 
-// Runs the tlsph command; returns its exit code, with its stdout and stderr.
-int command(std::string const& args, std::string& out, std::string& err)
+// Runs the tlsph command (after `env`, e.g. "env -u OMP_PROC_BIND"); returns its exit code,
+// with its stdout and stderr.
+int command(std::string const& args, std::string& out, std::string& err,
+            std::string const& env = "")
 {
     std::string const o = scratchDir() + "/cmd_out.txt", e = scratchDir() + "/cmd_err.txt";
-    int const rc =
-        std::system((std::string(TLSPH_EXE) + " " + args + " > " + o + " 2> " + e).c_str());
+    int const rc = std::system(
+        (env + " " + std::string(TLSPH_EXE) + " " + args + " > " + o + " 2> " + e).c_str());
     out = slurp(o);
     err = slurp(e);
     return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -272,5 +275,17 @@ TEST(InputChecks, HugeBodiesAreRefusedAtOnce)
         EXPECT_NE(err.find("key 'bodies[0].spacing'"), std::string::npos) << err;
         EXPECT_EQ(err.find("bad_alloc"), std::string::npos) << err;
     }
+}
+
+TEST(InputChecks, NoKokkosThreadBindingAdviceOnStart)
+{
+    // Kokkos 3.4 printed four lines about OMP_PROC_BIND (on stdout; later versions on stderr)
+    // before every command's own output when the variable is unset.
+    std::string out, err;
+    ASSERT_EQ(command("--version", out, err, "env -u OMP_PROC_BIND"), 0) << err;
+    EXPECT_EQ(out.rfind("tlsph ", 0), 0u) << out;
+    EXPECT_EQ(out.find("OMP_PROC_BIND"), std::string::npos) << out;
+    EXPECT_EQ(err.find("OMP_PROC_BIND"), std::string::npos) << err;
+    EXPECT_EQ(err, "");
 }
 } // namespace

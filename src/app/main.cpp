@@ -15,14 +15,39 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
+#if defined(KOKKOS_ENABLE_OPENMP)
+#include <omp.h>
+#endif
+
 namespace
 {
+// Kokkos' OpenMP backend prints a four-line advice on every start when OMP_PROC_BIND is unset.
+// The OpenMP runtime read its environment when it was loaded, before main, so setting a binding
+// here would bind nothing: Kokkos is told the policy the runtime actually has (unbound threads,
+// unless OMP_PLACES asked for binding). To bind threads, set OMP_PROC_BIND=spread
+// OMP_PLACES=threads before starting tlsph.
+void describeThreadBinding()
+{
+#if defined(KOKKOS_ENABLE_OPENMP)
+    if (std::getenv("OMP_PROC_BIND") != nullptr)
+        return;
+    char const* const policies[] = {"false", "true", "master", "close", "spread"};
+    int const policy = int(omp_get_proc_bind());
+    setenv("OMP_PROC_BIND", policy >= 0 && policy <= 4 ? policies[policy] : "true", 0);
+#endif
+}
+
 struct KokkosSession
 {
-    explicit KokkosSession(int threads) { tlsph::initializeKokkos(threads); }
+    explicit KokkosSession(int threads)
+    {
+        describeThreadBinding();
+        tlsph::initializeKokkos(threads);
+    }
     ~KokkosSession() { Kokkos::finalize(); }
 };
 
