@@ -85,7 +85,12 @@ void rejectDuplicateKeys(YAML::Node const& n, std::string const& file, std::stri
     std::map<std::string, YAML::Node> seen;
     for (auto it = n.begin(); it != n.end(); ++it)
     {
-        std::string const key = it->first.IsScalar() ? it->first.Scalar() : "";
+        if (!it->first.IsScalar()) // a complex key such as `[a, b]: 1`: never a case key
+        {
+            rejectDuplicateKeys(it->second, file, path);
+            continue;
+        }
+        std::string const key = it->first.Scalar();
         std::string const keyPath = path.empty() ? key : path + "." + key;
         auto const [first, inserted] = seen.emplace(key, it->first);
         if (!inserted)
