@@ -1,6 +1,10 @@
 // Perf harness: TL-SPH steps of a 3D elastic block as the particle count grows.
 //
 //   tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--contact]
+//              [--mesh-fill TRIANGLES,PARTICLES]
+//
+// --mesh-fill: the time to fill a closed triangle mesh (a UV sphere of about TRIANGLES
+// triangles) with about PARTICLES particles (shape: mesh), and to check the mesh.
 //
 // --contact: instead, the contact search frequency on a plate impact (a 16 x 16 x 4 steel flyer
 // at 200 m/s on a 26 x 26 x 6 aluminium target, 5080 particles, 3D): search every step against
@@ -15,6 +19,8 @@
 //   particles,neighbours_per_particle,steps,seconds,particle_steps_per_second,interactions_per_second
 // then a per-kernel breakdown, the memory per particle, and the bandwidth the step reaches
 // against a STREAM-like triad measured on the same execution space.
+#include "MeshFill.hpp"
+
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/Lattice.hpp>
 #include <tlsph/ParticleBuilder.hpp>
@@ -214,6 +220,48 @@ void runContactBench(int steps)
     }
 }
 
+// shape: mesh fill speed: a UV sphere of radius 1 with about `triangles` triangles, filled at
+// the spacing that gives about `particles` particles (tlsph::fillMesh).
+void runMeshFill(long triangles, long particles)
+{
+    long const nu = std::max(8L, long(std::sqrt(double(triangles))));
+    long const nv = std::max(4L, triangles / (2 * nu) + 1);
+    tlsph::TriangleMesh m;
+    double const pi = 3.14159265358979323846;
+    m.vertices.push_back({0.0, 0.0, 1.0});
+    for (long j = 1; j < nv; ++j)
+        for (long i = 0; i < nu; ++i)
+        {
+            double const th = pi * double(j) / double(nv), ph = 2.0 * pi * double(i) / double(nu);
+            m.vertices.push_back({std::sin(th) * std::cos(ph), std::sin(th) * std::sin(ph), std::cos(th)});
+        }
+    m.vertices.push_back({0.0, 0.0, -1.0});
+    auto ring = [&](long j, long i) { return std::size_t(1 + (j - 1) * nu + (i % nu)); };
+    std::size_t const south = m.vertices.size() - 1;
+    for (long i = 0; i < nu; ++i)
+    {
+        m.triangles.push_back({0, ring(1, i), ring(1, i + 1)});
+        for (long j = 1; j + 1 < nv; ++j)
+        {
+            m.triangles.push_back({ring(j, i), ring(j + 1, i), ring(j + 1, i + 1)});
+            m.triangles.push_back({ring(j, i), ring(j + 1, i + 1), ring(j, i + 1)});
+        }
+        m.triangles.push_back({ring(nv - 1, i), south, ring(nv - 1, i + 1)});
+    }
+    double const volume = tlsph::meshVolume(m);
+    double const dx = std::cbrt(volume / double(particles));
+    Kokkos::Timer check;
+    auto const defects = tlsph::meshDefects(m);
+    double const checkSeconds = check.seconds();
+    tlsph::MeshFillStatistics st;
+    auto const pts = tlsph::fillMesh(m, dx, 0.0, 1, &st);
+    fmt::print("triangles,particles,lattice_points,lines,dx,fill_seconds,particles_per_second,check_seconds,closed\n");
+    fmt::print("{},{},{},{},{:.5g},{:.3f},{:.4e},{:.3f},{}\n", m.triangles.size(), pts.size(),
+               st.latticePoints, st.lines, dx, st.seconds, double(pts.size()) / st.seconds,
+               checkSeconds, defects.ok() ? 1 : 0);
+    fmt::print("# N dx^3 / V_mesh = {:.5f}\n", double(pts.size()) * dx * dx * dx / volume);
+}
+
 std::vector<long> parseList(std::string const& s)
 {
     std::vector<long> out;
@@ -230,6 +278,7 @@ int main(int argc, char* argv[])
     int steps = 20;
     int threads = 0;
     bool contact = false;
+    std::vector<long> meshFill;
     for (int i = 1; i < argc; ++i)
     {
         std::string const a = argv[i];
@@ -249,9 +298,15 @@ int main(int argc, char* argv[])
             threads = std::stoi(next());
         else if (a == "--contact")
             contact = true;
+        else if (a == "--mesh-fill")
+        {
+            auto const v = parseList(next());
+            meshFill = {v.at(0), v.at(1)};
+        }
         else if (a == "-h" || a == "--help")
         {
-            fmt::print("usage: tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--contact]\n");
+            fmt::print("usage: tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--contact] "
+                       "[--mesh-fill TRIANGLES,PARTICLES]\n");
             return 0;
         }
         else
@@ -266,6 +321,12 @@ int main(int argc, char* argv[])
         if (contact)
         {
             runContactBench(steps);
+            Kokkos::finalize();
+            return 0;
+        }
+        if (!meshFill.empty())
+        {
+            runMeshFill(meshFill[0], meshFill[1]);
             Kokkos::finalize();
             return 0;
         }

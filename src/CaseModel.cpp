@@ -198,6 +198,7 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
         "momentum", "viscosity", "hourglass",  "jitter"};
     CaseBody b;
     b.where = n.where();
+    b.path = n.path();
     if (!n.yaml().IsMap())
         n.failHere("expected a map of body keys (name, shape, spacing, material, ...)");
     b.name = n.getString("name");
@@ -234,6 +235,7 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
     n.allowOnly(allowed);
 
     b.spacing = n.getDouble("spacing", CaseNode::positive());
+    b.spacingWhere = n.child("spacing").where();
     b.jitter = n.getDouble("jitter", 0.0, CaseNode::between(0.0, 0.3));
     if (b.shape == "box")
     {
@@ -263,6 +265,7 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
         if (!fs::exists(p))
             n.fail("file", "'" + f + "' (no such file: " + p.string() + ")", "a particle CSV file");
         b.file = p.string();
+        b.fileWhere = n.child("file").where();
     }
     b.velocity = toPoint(n.getVector("velocity", std::vector<double>(dim, 0.0)));
     b.materialParameters = parseMaterial(n, b.name, b.model.material);
@@ -343,6 +346,7 @@ CaseProbe parseProbe(CaseNode const& n, int dim, std::vector<CaseProbe> const& e
 {
     CaseProbe p;
     p.where = n.where();
+    p.path = n.path();
     if (!n.yaml().IsMap())
         n.failHere("expected a map (name, quantity, at or region)");
     n.allowOnly({"name", "quantity", "at", "region", "arrival_from", "expected"});
@@ -360,11 +364,15 @@ CaseProbe parseProbe(CaseNode const& n, int dim, std::vector<CaseProbe> const& e
                    ", expected exactly one of 'at' (the particle nearest a point) or 'region' (an "
                    "average over a box)");
     if (n.has("at"))
+    {
         p.point = toPoint(n.getVector("at", dim));
+        p.keyWhere = n.child("at").where();
+    }
     else
     {
         p.atPoint = false;
         p.region = parseRegion(n, "region", dim);
+        p.keyWhere = n.child("region").where();
     }
     if (n.has("arrival_from"))
         p.arrivalFrom = toPoint(n.getVector("arrival_from", dim));
@@ -549,6 +557,344 @@ DynamicsCase parseDynamicsCase(CaseNode const& root)
 
 namespace
 {
+// Data rows of a particle CSV file (non-blank lines after the header), counted without
+// storing them.
+double countParticleRows(std::string const& file)
+{
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);
+    double rows = 0.0;
+    while (std::getline(in, line))
+        rows += line.find_first_not_of(" \t\r") != std::string::npos;
+    return rows;
+}
+
+// Lattice points within a kernel support (2h = 2 hFactor dx) of an inner lattice point, itself
+// included: the reference pairs per particle (57 in 3D at h = 1.2 dx; 21 in 2D, 5 in 1D).
+double latticeNeighbours(int dim, double hFactor)
+{
+    double const r = 2.0 * hFactor;
+    int const m = int(std::floor(r));
+    int const reach[3] = {m, dim >= 2 ? m : 0, dim >= 3 ? m : 0};
+    double count = 0.0;
+    for (int i = -reach[0]; i <= reach[0]; ++i)
+        for (int j = -reach[1]; j <= reach[1]; ++j)
+            for (int k = -reach[2]; k <= reach[2]; ++k)
+                count += double(i * i + j * j + k * k) <= r * r;
+    return count;
+}
+
+// Memory per particle and per reference pair: the arrays the solver allocates, counted, plus the
+// host copies a run makes. Per particle 1.4 kB: the particle set's 24 fields (468 B, the list in
+// ParticleSet.hpp), the solver's own (Fnext, Fdot, B: 72 B each; radius, hourglass power,
+// Shepard sum: 8 B; hourglass force 24 B; status, CSR offset, body rows: 4 B: 276 B), the
+// gid-ordered host copy each output frame and checkpoint makes of the 468 B, and the host-side
+// ParticleBuilder (104 B). Per pair 72 B: neighbour index, reverse index, reverse reflection,
+// pair mask (4 B each), g and g_JI (24 B each), kernel value w (8 B). In 3D at h = 1.2 dx (57
+// pairs) that is 5.5 kB per particle; perf/README.md measured 2.9 kB of it (the arrays that
+// harness sums) at 10^6 particles. Not counted: contact search lists, mirror particles,
+// temporaries of the neighbour build and HDF5 buffers, so this is an estimate, not a bound.
+constexpr double bytesPerParticleBase = 1400.0; // 1316 B, rounded up
+constexpr double bytesPerPair = 72.0;
+// CSR positions are 32-bit (PairIndex).
+constexpr double maxPairs = 2147483647.0;
+constexpr double pi = 3.14159265358979323846;
+
+std::string formatCount(double n)
+{
+    return fmt::format("{:.3g}", n);
+}
+} // namespace
+
+BodySize estimateBodySize(CaseBody const& b, int dim)
+{
+    BodySize s;
+    s.pairsPerParticle = latticeNeighbours(dim, b.hFactor);
+    s.bytesPerParticle = bytesPerParticleBase + bytesPerPair * s.pairsPerParticle;
+    std::string const at = fmt::format(" at spacing {:.4g} m", b.spacing);
+    if (b.shape == "file")
+    {
+        s.latticePoints = s.particles = countParticleRows(b.file);
+        s.shape = "a particle file of " + formatCount(s.particles) + " rows";
+        return s;
+    }
+    Point3 lo = b.lo, hi = b.hi;
+    double keep = 1.0; // fraction of the bounding box the shape keeps
+    int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;
+    if (b.shape != "box")
+    {
+        for (int d = 0; d < dim; ++d)
+        {
+            lo[d] = b.center[d] - (d == along ? 0.0 : b.radius);
+            hi[d] = b.center[d] + (d == along ? b.length : b.radius);
+        }
+        keep = b.shape == "sphere" ? pi / 6.0 : pi / 4.0;
+    }
+    auto const cells = latticeCells(dim, lo, hi, b.spacing);
+    s.latticePoints = cells[0] * cells[1] * cells[2];
+    s.particles = std::max(1.0, keep * s.latticePoints);
+    std::string extent;
+    for (int d = 0; d < dim; ++d)
+        extent += fmt::format("{}{:.4g}", d == 0 ? "" : " x ", hi[d] - lo[d]);
+    s.shape =
+        (b.shape == "box" ? "a box of " : "a " + b.shape + " in a box of ") + extent + " m" + at;
+    return s;
+}
+
+void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit)
+{
+    double particles = 0.0, pairs = 0.0, bytes = 0.0;
+    std::vector<BodySize> sizes;
+    std::size_t largest = 0;
+    for (std::size_t b = 0; b < c.bodies.size(); ++b)
+    {
+        sizes.push_back(estimateBodySize(c.bodies[b], c.dim));
+        auto const& s = sizes.back();
+        particles += s.particles;
+        pairs += s.particles * s.pairsPerParticle;
+        bytes += s.particles * s.bytesPerParticle;
+        if (s.particles * s.bytesPerParticle >
+            sizes[largest].particles * sizes[largest].bytesPerParticle)
+            largest = b;
+    }
+    auto refuse = [&](std::size_t b, std::string const& found, std::string const& expected)
+    {
+        auto const& body = c.bodies[b];
+        auto const& s = sizes[b];
+        std::string const total =
+            c.bodies.size() > 1
+                ? fmt::format(" (all {} bodies: about {} particles, {})", c.bodies.size(),
+                              formatCount(particles), formatBytes(bytes))
+                : "";
+        throw CaseError(fmt::format(
+            "{}: key '{}.spacing': body '{}' would have about {} particles ({}) needing about {} "
+            "({} per particle at {:.0f} neighbours){}: found {}, expected {}",
+            body.spacingWhere, body.path, body.name, formatCount(s.particles), s.shape,
+            formatBytes(s.particles * s.bytesPerParticle), formatBytes(s.bytesPerParticle),
+            s.pairsPerParticle, total, found, expected));
+    };
+    std::string const smaller = "a larger spacing or a smaller body";
+    for (std::size_t b = 0; b < c.bodies.size(); ++b)
+        if (!(sizes[b].latticePoints <= maxLatticePoints))
+            refuse(b, fmt::format("{} lattice points", formatCount(sizes[b].latticePoints)),
+                   fmt::format("at most {:.0f} (32-bit particle indices): {}", maxLatticePoints,
+                               smaller));
+    if (!(particles <= maxLatticePoints))
+        refuse(
+            largest, fmt::format("{} particles in all", formatCount(particles)),
+            fmt::format("at most {:.0f} (32-bit particle indices): {}", maxLatticePoints, smaller));
+    if (!(bytes <= limit.bytes))
+        refuse(largest,
+               fmt::format("more than the {} of {}", formatBytes(limit.bytes), limit.source),
+               "a case that fits: " + smaller);
+    if (!(pairs <= maxPairs))
+        refuse(largest, fmt::format("about {} particle pairs", formatCount(pairs)),
+               fmt::format("at most {:.0f} (32-bit pair indices): {}", maxPairs, smaller));
+}
+
+namespace
+{
+// A particle file's errors name the case file's `file` key and the CSV file's line.
+[[noreturn]] void failParticleFile(CaseBody const& b, int line, std::string const& message)
+{
+    throw CaseError(
+        fmt::format("{}: key '{}.file': {}:{}: {}", b.fileWhere, b.path, b.file, line, message));
+}
+
+// Points binned into cubic cells (hashed, so any coordinates do: cell indices stay doubles).
+class PointGrid
+{
+  public:
+    PointGrid(std::vector<Point3> const& points, int dim, double cell)
+        : points_(points), dim_(dim), cell_(cell)
+    {
+        for (std::size_t i = 0; i < points.size(); ++i)
+            cells_[cellOf(points[i])].push_back(i);
+    }
+
+    // Calls f(j) for the points j != i in the 3^dim cells around point i, until f returns true.
+    template <class F>
+    bool anyNear(std::size_t i, F f) const
+    {
+        Cell const c = cellOf(points_[i]);
+        int const r[3] = {1, dim_ >= 2 ? 1 : 0, dim_ >= 3 ? 1 : 0};
+        for (int a = -r[0]; a <= r[0]; ++a)
+            for (int b = -r[1]; b <= r[1]; ++b)
+                for (int e = -r[2]; e <= r[2]; ++e)
+                {
+                    auto const it = cells_.find({c[0] + a, c[1] + b, c[2] + e});
+                    if (it == cells_.end())
+                        continue;
+                    for (std::size_t j : it->second)
+                        if (j != i && f(j))
+                            return true;
+                }
+        return false;
+    }
+
+  private:
+    using Cell = std::array<double, 3>;
+    struct CellHash
+    {
+        std::size_t operator()(Cell const& c) const
+        {
+            std::hash<double> h;
+            return h(c[0]) ^ (h(c[1]) * 0x9e3779b97f4a7c15ULL) ^ (h(c[2]) * 0xc2b2ae3d27d4eb4fULL);
+        }
+    };
+    Cell cellOf(Point3 const& p) const
+    {
+        return {std::floor(p[0] / cell_), std::floor(p[1] / cell_), std::floor(p[2] / cell_)};
+    }
+    std::vector<Point3> const& points_;
+    int dim_;
+    double cell_;
+    std::unordered_map<Cell, std::vector<std::size_t>, CellHash> cells_;
+};
+
+double distance(Point3 const& a, Point3 const& b)
+{
+    return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                     (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+std::string formatPoint(Point3 const& p, int dim)
+{
+    std::string out = "(";
+    for (int d = 0; d < dim; ++d)
+        out += fmt::format("{}{:.6g}", d == 0 ? "" : ", ", p[d]);
+    return out + ")";
+}
+
+// A particle file's points: no two closer than 1e-6 of the spacing (a repeated row), and none
+// without another point within 3 kernel radii (3 x 2h: a stray point, a typo or other units,
+// that would have no neighbours and blow up the neighbour search's bounding box).
+void checkParticleCloud(CaseBody const& b, int dim, std::vector<Point3> const& points,
+                        std::vector<int> const& lines)
+{
+    double const same = 1e-6 * b.spacing;
+    PointGrid const fine(points, dim, b.spacing);
+    for (std::size_t i = 0; i < points.size(); ++i)
+    {
+        std::size_t other = i;
+        bool const repeated = fine.anyNear(i,
+                                           [&](std::size_t j)
+                                           {
+                                               other = j;
+                                               return distance(points[i], points[j]) < same;
+                                           });
+        if (repeated && lines[other] < lines[i]) // reported at the second of the two rows
+            failParticleFile(b, lines[i],
+                             fmt::format("found the point {} again ({} of line {}, {:.3g} m away), "
+                                         "expected points at least 1e-6 of the spacing ({:.3g} m) "
+                                         "apart: remove the repeated row",
+                                         formatPoint(points[i], dim),
+                                         formatPoint(points[other], dim), lines[other],
+                                         distance(points[i], points[other]), same));
+    }
+    if (points.size() < 2)
+        return;
+    double const reach = 3.0 * 2.0 * b.hFactor * b.spacing;
+    PointGrid const coarse(points, dim, reach);
+    for (std::size_t i = 0; i < points.size(); ++i)
+        if (!coarse.anyNear(i,
+                            [&](std::size_t j) { return distance(points[i], points[j]) <= reach; }))
+            failParticleFile(
+                b, lines[i],
+                fmt::format("found the point {} with no other point within 3 kernel radii "
+                            "(3 x 2h = {:.4g} m), expected every point near the rest of the body "
+                            "(a stray row, a typo, or a coordinate in other units?)",
+                            formatPoint(points[i], dim), reach));
+}
+
+// A particle CSV file: a header naming the columns x (y, z) and optionally volume, then one
+// finite point per row.
+std::vector<Point3> readParticleFile(CaseBody const& b, int dim, std::vector<double>& volumes)
+{
+    std::ifstream in(b.file);
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> cols;
+    {
+        std::stringstream ss(line);
+        std::string c;
+        while (std::getline(ss, c, ','))
+        {
+            c.erase(std::remove_if(c.begin(), c.end(),
+                                   [](char ch) { return std::isspace((unsigned char)ch); }),
+                    c.end());
+            cols.push_back(c);
+        }
+    }
+    int col[3] = {-1, -1, -1}, volCol = -1;
+    for (std::size_t k = 0; k < cols.size(); ++k)
+    {
+        if (axisIndex(cols[k]) >= 0)
+            col[axisIndex(cols[k])] = int(k);
+        if (cols[k] == "volume")
+            volCol = int(k);
+    }
+    for (int d = 0; d < dim; ++d)
+        if (col[d] < 0)
+            failParticleFile(b, 1,
+                             fmt::format("the header needs a column '{}' (found: {}; expected "
+                                         "x{}{}[,volume])",
+                                         axisNames[d], line, dim > 1 ? ",y" : "",
+                                         dim > 2 ? ",z" : ""));
+    std::vector<Point3> pts;
+    std::vector<int> lines;
+    int lineNo = 1;
+    while (std::getline(in, line))
+    {
+        ++lineNo;
+        if (line.find_first_not_of(" \t\r") == std::string::npos)
+            continue;
+        std::vector<double> vals;
+        std::stringstream ss(line);
+        std::string cell;
+        while (std::getline(ss, cell, ','))
+        {
+            try
+            {
+                std::size_t pos = 0;
+                vals.push_back(std::stod(cell, &pos));
+            }
+            catch (...)
+            {
+                failParticleFile(
+                    b, lineNo, fmt::format("found '{}', expected a number in every column", cell));
+            }
+            if (!std::isfinite(vals.back()))
+                failParticleFile(
+                    b, lineNo,
+                    fmt::format("found {} = {}, expected a finite number in every column",
+                                vals.size() <= cols.size()
+                                    ? cols[vals.size() - 1]
+                                    : "column " + std::to_string(vals.size()),
+                                vals.back()));
+        }
+        if (vals.size() != cols.size())
+            failParticleFile(b, lineNo,
+                             fmt::format("found {} values, expected {} (one per header column)",
+                                         vals.size(), cols.size()));
+        Point3 p{0, 0, 0};
+        for (int d = 0; d < dim; ++d)
+            p[d] = vals[col[d]];
+        pts.push_back(p);
+        lines.push_back(lineNo);
+        if (volCol >= 0)
+        {
+            if (!(vals[volCol] > 0.0))
+                failParticleFile(
+                    b, lineNo, fmt::format("found volume {}, expected a number > 0", vals[volCol]));
+            volumes.push_back(vals[volCol]);
+        }
+    }
+    checkParticleCloud(b, dim, pts, lines);
+    return pts;
+}
+
 std::vector<Point3> fillBody(CaseBody const& b, int dim, std::vector<double>& volumes,
                              unsigned seed)
 {
@@ -556,77 +902,7 @@ std::vector<Point3> fillBody(CaseBody const& b, int dim, std::vector<double>& vo
     if (b.shape == "box")
         return latticeBox(dim, b.lo, b.hi, dx, b.jitter, seed);
     if (b.shape == "file")
-    {
-        std::ifstream in(b.file);
-        std::string line;
-        std::getline(in, line);
-        std::vector<std::string> cols;
-        {
-            std::stringstream ss(line);
-            std::string c;
-            while (std::getline(ss, c, ','))
-            {
-                c.erase(std::remove_if(c.begin(), c.end(),
-                                       [](char ch) { return std::isspace((unsigned char)ch); }),
-                        c.end());
-                cols.push_back(c);
-            }
-        }
-        int col[3] = {-1, -1, -1}, volCol = -1;
-        for (std::size_t k = 0; k < cols.size(); ++k)
-        {
-            if (axisIndex(cols[k]) >= 0)
-                col[axisIndex(cols[k])] = int(k);
-            if (cols[k] == "volume")
-                volCol = int(k);
-        }
-        for (int d = 0; d < dim; ++d)
-            if (col[d] < 0)
-                throw CaseError(b.file + ":1:1: the particle file's header needs a column '" +
-                                axisNames[d] + "' (found: " + line + "; expected x" +
-                                (dim > 1 ? ",y" : "") + (dim > 2 ? ",z" : "") + "[,volume])");
-        std::vector<Point3> pts;
-        int lineNo = 1;
-        while (std::getline(in, line))
-        {
-            ++lineNo;
-            if (line.find_first_not_of(" \t\r") == std::string::npos)
-                continue;
-            std::vector<double> vals;
-            std::stringstream ss(line);
-            std::string cell;
-            while (std::getline(ss, cell, ','))
-            {
-                try
-                {
-                    std::size_t pos = 0;
-                    vals.push_back(std::stod(cell, &pos));
-                }
-                catch (...)
-                {
-                    throw CaseError(
-                        fmt::format("{}:{}: found '{}', expected a number in every column", b.file,
-                                    lineNo, cell));
-                }
-            }
-            if (vals.size() != cols.size())
-                throw CaseError(
-                    fmt::format("{}:{}: found {} values, expected {} (one per header column)",
-                                b.file, lineNo, vals.size(), cols.size()));
-            Point3 p{0, 0, 0};
-            for (int d = 0; d < dim; ++d)
-                p[d] = vals[col[d]];
-            pts.push_back(p);
-            if (volCol >= 0)
-            {
-                if (!(vals[volCol] > 0.0))
-                    throw CaseError(fmt::format("{}:{}: found volume {}, expected a number > 0",
-                                                b.file, lineNo, vals[volCol]));
-                volumes.push_back(vals[volCol]);
-            }
-        }
-        return pts;
-    }
+        return readParticleFile(b, dim, volumes);
     // Cylinder / sphere: a lattice over the bounding box, cut to the shape.
     Point3 lo = b.center, hi = b.center;
     int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;
@@ -706,8 +982,9 @@ void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb)
 }
 } // namespace
 
-ParticleBuilder buildParticles(DynamicsCase const& c)
+ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit)
 {
+    checkCaseSize(c, limit);
     ParticleBuilder pb(c.dim);
     for (std::size_t b = 0; b < c.bodies.size(); ++b)
     {
@@ -831,6 +1108,14 @@ std::vector<long> probeParticles(CaseProbe const& p, ParticleBuilder const& b)
                 bi = long(i);
             }
         }
+        double const support = bi >= 0 ? 2.0 * b.h[std::size_t(bi)] : 0.0;
+        if (bi < 0 || std::sqrt(best) > support)
+            throw CaseError(fmt::format(
+                "{}: key '{}.at': probe '{}' at {} is {:.4g} m from the nearest particle (global "
+                "id {} at {}), found a point outside the bodies, expected one within a kernel "
+                "support (2h = {:.4g} m) of a particle",
+                p.keyWhere, p.path, p.name, formatPoint(p.point, b.dim), std::sqrt(best), bi,
+                formatPoint(b.X[std::size_t(bi)], b.dim), support));
         out.push_back(bi);
         return out;
     }
@@ -838,10 +1123,15 @@ std::vector<long> probeParticles(CaseProbe const& p, ParticleBuilder const& b)
         if (p.region.contains(b.X[i], b.body[i], b.dim))
             out.push_back(long(i));
     if (out.empty())
-        throw CaseError(p.where + ": probe '" + p.name +
-                        "': key 'region' holds no particles (found an empty box, expected one that "
-                        "holds reference "
-                        "positions of particles)");
+        throw CaseError(p.keyWhere + ": key '" + p.path + ".region': probe '" + p.name +
+                        "' holds no particles (found an empty box, expected one that holds "
+                        "reference positions of particles)");
     return out;
+}
+
+void validateBeforeRun(DynamicsCase const& c, ParticleBuilder const& pb)
+{
+    for (auto const& p : c.probes)
+        probeParticles(p, pb);
 }
 } // namespace tlsph

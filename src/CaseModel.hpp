@@ -3,6 +3,7 @@
 // the particles it builds. Every error is a CaseError naming file:line:col, the key, what was
 // found and what was expected.
 #include "CaseReader.hpp"
+#include "MemoryLimit.hpp"
 
 #include <tlsph/BodyModel.hpp>
 #include <tlsph/ParticleBuilder.hpp>
@@ -29,7 +30,8 @@ struct CaseRegion
 
 struct CaseBody
 {
-    std::string name, where;
+    std::string name, where, path;       // path: "bodies[i]"
+    std::string spacingWhere, fileWhere; // file:line:col of the `spacing` and `file` keys
     std::string shape;               // box, cylinder, sphere, file
     Point3 lo{0, 0, 0}, hi{0, 0, 0}; // box
     Point3 center{0, 0, 0};          // cylinder (centre of its base), sphere (centre)
@@ -55,6 +57,7 @@ struct CaseBoundary
 struct CaseProbe
 {
     std::string name, quantity, where;
+    std::string path, keyWhere; // "probes[k]"; file:line:col of its `at` or `region`
     bool atPoint = true;
     Point3 point{0, 0, 0};
     CaseRegion region;
@@ -106,9 +109,27 @@ struct DynamicsCase
 // Parses and validates a `problem: dynamics` case (materials included).
 DynamicsCase parseDynamicsCase(CaseNode const& root);
 
-// Fills the bodies with particles (insertion order = global id), applies the boundary
-// conditions and checks for empty bodies, empty boundary regions and overlapping bodies.
-ParticleBuilder buildParticles(DynamicsCase const& c);
+// What a body will cost, estimated from its shape and spacing (a CSV: its rows) before anything
+// is allocated. Computed in double: no count can overflow.
+struct BodySize
+{
+    double latticePoints = 0.0;    // points built: the lattice (the bounding box of a cylinder or
+                                   // sphere, cut afterwards), or the rows of a particle file
+    double particles = 0.0;        // particles the body keeps
+    double pairsPerParticle = 0.0; // reference neighbours of an inner lattice particle, self too
+    double bytesPerParticle = 0.0;
+    std::string shape; // for messages: "a box of 1 x 0.5 m at spacing 0.001 m"
+};
+BodySize estimateBodySize(CaseBody const& b, int dim);
+
+// Refuses a case whose bodies need more particles or particle pairs than the 32-bit indices
+// address, or more memory than `limit`; the error names the largest body's `spacing` line.
+void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit);
+
+// Checks the size (checkCaseSize), fills the bodies with particles (insertion order = global
+// id), applies the boundary conditions and checks for empty bodies, empty boundary regions,
+// overlapping bodies and particle files with non-finite, duplicated or isolated points.
+ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit = memoryLimit());
 
 SolverSettings solverSettings(DynamicsCase const& c);
 std::vector<BodyModel> bodyModels(DynamicsCase const& c);
@@ -117,6 +138,12 @@ std::vector<BodyModel> bodyModels(DynamicsCase const& c);
 std::vector<std::string> outputFieldNames();
 std::vector<std::string> probeQuantityNames();
 
-// Global ids of the particles a probe reads: the nearest one or those in its region.
+// Global ids of the particles a probe reads: the nearest one or those in its region. A point
+// farther than a kernel support (2h) from every particle, or a region without particles, is an
+// error.
 std::vector<long> probeParticles(CaseProbe const& p, ParticleBuilder const& b);
+
+// The checks on the built particles that `run` needs before its first step and `check` must
+// make too (every probe finds its particles).
+void validateBeforeRun(DynamicsCase const& c, ParticleBuilder const& pb);
 } // namespace tlsph

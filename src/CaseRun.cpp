@@ -416,7 +416,8 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     std::ostream& log = options.log ? *options.log : std::cout;
     SignalGuard signals; // from the start: a signal during the setup stops after the first step
     auto const c = parseDynamicsCase(root);
-    auto const pb = buildParticles(c);
+    auto const pb = buildParticles(c, memoryLimit(options.maxMemory));
+    validateBeforeRun(c, pb);
 
     // Restart: which checkpoint, and which folder.
     std::string restartFile;
@@ -784,10 +785,11 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     return summary;
 }
 
-std::string checkDynamicsCase(CaseNode const& root)
+std::string checkDynamicsCase(CaseNode const& root, double maxMemory)
 {
     auto const c = parseDynamicsCase(root);
-    auto const pb = buildParticles(c);
+    auto const pb = buildParticles(c, memoryLimit(maxMemory));
+    validateBeforeRun(c, pb);
     std::vector<long> perBody(c.bodies.size(), 0), constrained(c.bodies.size(), 0);
     for (std::size_t i = 0; i < pb.size(); ++i)
     {

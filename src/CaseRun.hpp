@@ -15,6 +15,7 @@ struct RunOptions
     bool overwrite = false;
     std::string restart; // a checkpoint file, or a folder (its newest complete checkpoint)
     bool plot = true;    // run scripts/plot_timeseries.py at the end when matplotlib is there
+    double maxMemory = 0.0;      // bytes the case may need (0: the machine's available memory)
     std::ostream* log = nullptr; // progress and messages (default std::cout)
     bool progress = true;        // progress line / periodic log lines
     long abortAfterSteps =
@@ -34,8 +35,8 @@ struct RunSummary
 
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options);
 // Validates the case, builds it and summarises it (bodies, particles, neighbours, time step,
-// estimated steps, run time and memory) without running it.
-std::string checkDynamicsCase(CaseNode const& root);
+// estimated steps, run time and memory) without running it. `maxMemory` as in RunOptions.
+std::string checkDynamicsCase(CaseNode const& root, double maxMemory = 0.0);
 
 // Refuses an output folder that exists and is not empty unless `overwrite` (nothing is created).
 void checkOutputDirectory(std::string const& dir, bool overwrite);

@@ -1,11 +1,13 @@
 // The tlsph command: run or check a case file, print the build.
 //   tlsph run CASE [--output DIR] [--threads N] [--overwrite] [--restart FILE|DIR]
-//   tlsph check CASE
+//             [--max-memory BYTES] [--no-plot]
+//   tlsph check CASE [--threads N] [--max-memory BYTES]
 //   tlsph --version
 // Exit codes: 0 success, 1 bad input or I/O error (one line on stderr), 2 the run went unstable.
 #include "../CaseReader.hpp"
 #include "../CaseRun.hpp"
 #include "../GradientStudy.hpp"
+#include "../MemoryLimit.hpp"
 
 #include <tlsph/BuildInfo.hpp>
 #include <tlsph/KokkosCompat.hpp>
@@ -13,14 +15,39 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 
+#if defined(KOKKOS_ENABLE_OPENMP)
+#include <omp.h>
+#endif
+
 namespace
 {
+// Kokkos' OpenMP backend prints a four-line advice on every start when OMP_PROC_BIND is unset.
+// The OpenMP runtime read its environment when it was loaded, before main, so setting a binding
+// here would bind nothing: Kokkos is told the policy the runtime actually has (unbound threads,
+// unless OMP_PLACES asked for binding). To bind threads, set OMP_PROC_BIND=spread
+// OMP_PLACES=threads before starting tlsph.
+void describeThreadBinding()
+{
+#if defined(KOKKOS_ENABLE_OPENMP)
+    if (std::getenv("OMP_PROC_BIND") != nullptr)
+        return;
+    char const* const policies[] = {"false", "true", "master", "close", "spread"};
+    int const policy = int(omp_get_proc_bind());
+    setenv("OMP_PROC_BIND", policy >= 0 && policy <= 4 ? policies[policy] : "true", 0);
+#endif
+}
+
 struct KokkosSession
 {
-    explicit KokkosSession(int threads) { tlsph::initializeKokkos(threads); }
+    explicit KokkosSession(int threads)
+    {
+        describeThreadBinding();
+        tlsph::initializeKokkos(threads);
+    }
     ~KokkosSession() { Kokkos::finalize(); }
 };
 
@@ -49,7 +76,7 @@ int runCase(std::string const& caseFile, tlsph::RunOptions const& options, int t
     }
     if (checkOnly)
     {
-        std::cout << tlsph::checkDynamicsCase(root);
+        std::cout << tlsph::checkDynamicsCase(root, options.maxMemory);
         return 0;
     }
     auto const summary = tlsph::runDynamicsCase(root, options);
@@ -70,12 +97,34 @@ int main(int argc, char* argv[])
     std::string caseFile;
     tlsph::RunOptions options;
     int threads = 0;
+    std::string maxMemory;
+    std::string const maxMemoryHelp =
+        "Refuse a case estimated to need more memory than BYTES (suffixes K, M, G, T: e.g. 8G; "
+        "default: the machine's available memory)";
     auto* run = app.add_subcommand("run", "Run a case file (see docs/case-format.md)");
     run->add_option("case", caseFile, "Case file (YAML)")->required()->check(CLI::ExistingFile);
     run->add_option("-o,--output", options.output,
                     "Output folder (default: output; on --restart, the checkpoint's folder)");
-    run->add_option("-t,--threads", threads,
-                    "Host threads (default: OMP_NUM_THREADS or all cores)");
+    CLI::Validator const positiveThreads(
+        [](std::string& text)
+        {
+            std::size_t end = 0;
+            long value = 0;
+            try
+            {
+                value = std::stol(text, &end);
+            }
+            catch (std::exception const&)
+            {
+                end = 0;
+            }
+            return end == text.size() && value >= 1 && value <= 1 << 20
+                       ? std::string()
+                       : "found '" + text + "', expected a positive whole number of threads";
+        },
+        "N >= 1");
+    run->add_option("-t,--threads", threads, "Host threads (default: OMP_NUM_THREADS or all cores)")
+        ->check(positiveThreads);
     run->add_flag("--overwrite", options.overwrite,
                   "Allow writing into an existing, non-empty output folder");
     run->add_option(
@@ -84,10 +133,13 @@ int main(int argc, char* argv[])
     run->add_flag(
         "--no-plot", [&](std::int64_t) { options.plot = false; },
         "Do not draw the time-series plots");
+    run->add_option("--max-memory", maxMemory, maxMemoryHelp);
     auto* check =
         app.add_subcommand("check", "Validate a case file and summarise it without running");
     check->add_option("case", caseFile, "Case file (YAML)")->required()->check(CLI::ExistingFile);
-    check->add_option("-t,--threads", threads, "Host threads for the timing estimate");
+    check->add_option("-t,--threads", threads, "Host threads for the timing estimate")
+        ->check(positiveThreads);
+    check->add_option("--max-memory", maxMemory, maxMemoryHelp);
 
     try
     {
@@ -95,10 +147,25 @@ int main(int argc, char* argv[])
     }
     catch (CLI::ParseError const& e)
     {
-        return app.exit(e);
+        if (e.get_exit_code() == 0) // --help
+            return app.exit(e);
+        // Bad arguments are bad input: exit code 1 and one line, as for a bad case file.
+        std::cerr << "tlsph: error: " << e.what() << " (see tlsph --help)\n";
+        return 1;
     }
     try
     {
+        if (!maxMemory.empty())
+        {
+            try
+            {
+                options.maxMemory = tlsph::parseByteSize(maxMemory);
+            }
+            catch (std::invalid_argument const& e)
+            {
+                throw std::invalid_argument(std::string("--max-memory: ") + e.what());
+            }
+        }
         if (version)
         {
             KokkosSession kokkos(1);

@@ -1,0 +1,291 @@
+// Input refused before it costs anything (tests/data/bad_cases holds the case files): the size
+// guard (lattice counts, the memory estimate, --max-memory), particle files, probes, the
+// command's exit codes and its first line of output.
+#include "CaseModel.hpp"
+#include "MemoryLimit.hpp"
+
+#include <tlsph/Lattice.hpp>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+std::string scratchDir()
+{
+    auto const dir = fs::path(TLSPH_BINARY_DIR) / "test-output" / "host_input_checks";
+    fs::create_directories(dir);
+    return dir.string();
+}
+
+std::string writeFile(std::string const& name, std::string const& text)
+{
+    auto const path = scratchDir() + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+std::string slurp(std::string const& path)
+{
+    std::ifstream in(path);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+// Runs the tlsph command (after `env`, e.g. "env -u OMP_PROC_BIND"); returns its exit code,
+// with its stdout and stderr.
+int command(std::string const& args, std::string& out, std::string& err,
+            std::string const& env = "")
+{
+    std::string const o = scratchDir() + "/cmd_out.txt", e = scratchDir() + "/cmd_err.txt";
+    int const rc = std::system(
+        (env + " " + std::string(TLSPH_EXE) + " " + args + " > " + o + " 2> " + e).c_str());
+    out = slurp(o);
+    err = slurp(e);
+    return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::string badCase(std::string const& name)
+{
+    return std::string(TLSPH_SOURCE_DIR) + "/tests/data/bad_cases/" + name;
+}
+
+// A 1D steel bar of `cells` particles.
+std::string barCase(long cells)
+{
+    return "problem: dynamics\n"
+           "dimension: 1\n"
+           "bodies:\n"
+           "  - name: bar\n"
+           "    shape: box\n"
+           "    min: [0.0]\n"
+           "    max: [" +
+           std::to_string(cells) +
+           ".0e-3]\n"
+           "    spacing: 1.0e-3\n"
+           "    material: steel_elastic\n"
+           "time:\n"
+           "  end_time: 1.0e-7\n";
+}
+
+TEST(InputChecks, LatticeCountsAreComputedWithoutOverflowAndCapped)
+{
+    // 3e9 cells in 1D: an int count wrapped around to a handful of points.
+    auto const cells = tlsph::latticeCells(1, {0, 0, 0}, {3.0e9, 0, 0}, 1.0);
+    EXPECT_EQ(cells[0], 3.0e9);
+    EXPECT_THROW(tlsph::latticeBox(1, {0, 0, 0}, {3.0e9, 0, 0}, 1.0), std::length_error);
+    // 70000^2 = 4.9e9 in 2D (each direction fits an int, the product does not).
+    EXPECT_THROW(tlsph::latticeBox(2, {0, 0, 0}, {7.0e4, 7.0e4, 0}, 1.0), std::length_error);
+    EXPECT_THROW(tlsph::latticeBox(3, {0, 0, 0}, {1, 1, 1}, 1e-300), std::length_error);
+    auto const pts = tlsph::latticeBox(2, {0, 0, 0}, {3, 2, 0}, 1.0);
+    ASSERT_EQ(pts.size(), 6u);
+    EXPECT_EQ(pts.back()[0], 2.5);
+    EXPECT_EQ(pts.back()[1], 1.5);
+}
+
+TEST(InputChecks, ByteSizesTakeSuffixes)
+{
+    EXPECT_EQ(tlsph::parseByteSize("4096"), 4096.0);
+    EXPECT_EQ(tlsph::parseByteSize("8G"), 8.0 * 1024 * 1024 * 1024);
+    EXPECT_EQ(tlsph::parseByteSize("512M"), 512.0 * 1024 * 1024);
+    EXPECT_EQ(tlsph::parseByteSize("64k"), 64.0 * 1024);
+    EXPECT_EQ(tlsph::parseByteSize("1.5GiB"), 1.5 * 1024 * 1024 * 1024);
+    EXPECT_EQ(tlsph::parseByteSize("2TB"), 2.0 * 1024 * 1024 * 1024 * 1024);
+    for (char const* bad : {"", "abc", "0", "-1G", "8X", "8 G", "8GG", "inf", "nan"})
+        EXPECT_THROW(tlsph::parseByteSize(bad), std::invalid_argument) << bad;
+}
+
+TEST(InputChecks, BodySizeIsEstimatedFromShapeAndSpacing)
+{
+    auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(writeFile(
+        "shapes.yaml", "problem: dynamics\n"
+                       "dimension: 3\n"
+                       "bodies:\n"
+                       "  - {name: box, shape: box, min: [0, 0, 0], max: [0.01, 0.02, 0.03],\n"
+                       "     spacing: 0.001, material: steel_elastic}\n"
+                       "  - {name: ball, shape: sphere, center: [1, 0, 0], radius: 0.01,\n"
+                       "     spacing: 0.001, material: steel_elastic, h_factor: 1.5}\n"
+                       "time: {end_time: 1.0e-6}\n")));
+    auto const box = tlsph::estimateBodySize(c.bodies[0], 3);
+    EXPECT_EQ(box.latticePoints, 6000.0);
+    EXPECT_EQ(box.particles, 6000.0);
+    EXPECT_EQ(box.pairsPerParticle, 57.0); // |k| <= 2.4 on the integer lattice
+    EXPECT_NEAR(box.bytesPerParticle, 5504.0, 1e-9);
+    auto const ball = tlsph::estimateBodySize(c.bodies[1], 3);
+    EXPECT_EQ(ball.latticePoints, 8000.0); // its bounding box
+    EXPECT_NEAR(ball.particles, 8000.0 * 3.14159265358979 / 6.0, 1e-6);
+    EXPECT_EQ(ball.pairsPerParticle, 123.0); // |k| <= 3
+    // The estimate against what is built: the sphere keeps 4224 of its 8000 lattice points
+    // (estimated 4189).
+    auto const pb = tlsph::buildParticles(c);
+    EXPECT_EQ(pb.size(), 6000u + 4224u);
+}
+
+TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
+{
+    auto const file = writeFile("bar10000.yaml", barCase(10000));
+    auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(file));
+    // 10000 particles x 1.76 kB (5 pairs in 1D) = 17.6 MB.
+    try
+    {
+        tlsph::buildParticles(c, {1.0e6, "a test limit"});
+        FAIL() << "accepted";
+    }
+    catch (tlsph::CaseError const& e)
+    {
+        std::string const m = e.what();
+        EXPECT_EQ(m.rfind(file +
+                              ":8:14: key 'bodies[0].spacing': body 'bar' would have about 1e+04 "
+                              "particles (a box of 10 m at spacing 0.001 m) needing about 16.8 MiB",
+                          0),
+                  0u)
+            << m;
+        EXPECT_NE(m.find("found more than the 976.6 KiB of a test limit"), std::string::npos) << m;
+    }
+    EXPECT_EQ(tlsph::buildParticles(c, {1.0e8, "a test limit"}).size(), 10000u);
+
+    std::string out, err;
+    EXPECT_EQ(command("check " + file + " --max-memory 1M", out, err), 1);
+    EXPECT_NE(err.find("16.8 MiB"), std::string::npos) << err;
+    EXPECT_NE(err.find("the limit --max-memory gives"), std::string::npos) << err;
+    EXPECT_EQ(command("check " + file + " --max-memory 1G", out, err), 0) << err;
+    EXPECT_EQ(command("check " + file + " --max-memory 1Q", out, err), 1);
+    EXPECT_NE(err.find("--max-memory: found '1Q', expected a number of bytes"), std::string::npos)
+        << err;
+}
+
+TEST(InputChecks, ParticleFileStrayPointRuleIsThreeKernelRadii)
+{
+    // A 2D 4 x 4 cloud at spacing 1 mm, h = 1.2 mm: 3 kernel radii = 7.2 mm. One more point at
+    // 7.0 mm from its nearest neighbour is kept, at 7.5 mm it is refused.
+    auto build = [&](double gap)
+    {
+        std::string csv = "x,y\n";
+        for (int j = 0; j < 4; ++j)
+            for (int i = 0; i < 4; ++i)
+                csv += std::to_string((i + 0.5) * 1e-3) + "," + std::to_string((j + 0.5) * 1e-3) +
+                       "\n";
+        csv += std::to_string(3.5e-3 + gap) + ",0.0005\n";
+        writeFile("stray.csv", csv);
+        auto const file =
+            writeFile("stray.yaml", "problem: dynamics\n"
+                                    "dimension: 2\n"
+                                    "bodies:\n"
+                                    "  - {name: cloud, shape: file, file: stray.csv,\n"
+                                    "     spacing: 0.001, material: steel_elastic}\n"
+                                    "time: {end_time: 1.0e-6}\n");
+        return tlsph::buildParticles(tlsph::parseDynamicsCase(tlsph::CaseNode::load(file))).size();
+    };
+    EXPECT_EQ(build(7.0e-3), 17u);
+    try
+    {
+        build(7.5e-3);
+        FAIL() << "accepted";
+    }
+    catch (tlsph::CaseError const& e)
+    {
+        EXPECT_NE(std::string(e.what()).find("stray.csv:18: found the point (0.011, 0.0005) with "
+                                             "no other point within 3 kernel radii"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+TEST(InputChecks, CheckAndRunRefuseTheSameProbes)
+{
+    // Before: `check` said OK to both, `run` failed on the empty region after making its output
+    // folder and silently probed the particle 0.49 m away.
+    for (char const* name : {"probe_region_empty.yaml", "probe_at_outside_body.yaml"})
+    {
+        SCOPED_TRACE(name);
+        std::string out, err;
+        EXPECT_EQ(command("check " + badCase(name), out, err), 1);
+        std::string const checkError = err;
+        EXPECT_NE(checkError.find("key 'probes[0]."), std::string::npos) << checkError;
+        auto const dir = scratchDir() + "/probe_run";
+        fs::remove_all(dir);
+        EXPECT_EQ(command("run " + badCase(name) + " --no-plot --output " + dir, out, err), 1);
+        EXPECT_EQ(err, checkError);
+        EXPECT_FALSE(fs::exists(dir)) << "run wrote its output folder before refusing";
+    }
+}
+
+TEST(InputChecks, BadArgumentsExitWithOneAndOneLine)
+{
+    // Before: CLI11's own codes 104-109 and a second line, and --threads 0 / -1 meant all cores.
+    std::string const good = writeFile("bar10.yaml", barCase(10));
+    std::string const dir = std::string(TLSPH_SOURCE_DIR) + "/cases";
+    struct Case
+    {
+        std::string args, reason;
+    };
+    for (Case const& k : std::vector<Case>{
+             {"check " + dir, "case: File is actually a directory: " + dir},
+             {"run " + dir + "/no_such_case.yaml", "File does not exist"},
+             {"check " + good + " --bogus", "The following argument was not expected: --bogus"},
+             {"run", "case is required"},
+             {"check " + good + " --threads abc",
+              "--threads: found 'abc', expected a positive whole number"},
+             {"run " + good + " --threads 0",
+              "--threads: found '0', expected a positive whole number"},
+             {"check " + good + " --threads -1",
+              "--threads: found '-1', expected a positive whole number"},
+             {"check " + good + " --threads=2.5",
+              "--threads: found '2.5', expected a positive whole number"},
+         })
+    {
+        SCOPED_TRACE(k.args);
+        std::string out, err;
+        EXPECT_EQ(command(k.args, out, err), 1);
+        EXPECT_EQ(err.rfind("tlsph: error: ", 0), 0u) << err;
+        EXPECT_NE(err.find(k.reason), std::string::npos) << err;
+        ASSERT_FALSE(err.empty());
+        EXPECT_EQ(err.find('\n'), err.size() - 1) << "one line: " << err;
+    }
+    std::string out, err;
+    EXPECT_EQ(command("--help", out, err), 0);
+    EXPECT_NE(out.find("Usage"), std::string::npos) << out;
+    EXPECT_EQ(command("run --help", out, err), 0);
+    EXPECT_NE(out.find("--max-memory"), std::string::npos) << out;
+    EXPECT_EQ(command("check " + good + " --threads 1", out, err), 0) << err;
+}
+
+TEST(InputChecks, HugeBodiesAreRefusedAtOnce)
+{
+    // Before: 37 s and 6.9 GB until std::bad_alloc (2e8 particles), or a 24 TB mapping.
+    for (char const* name :
+         {"huge_body.yaml", "huge_body_index_limit.yaml", "lattice_count_overflow.yaml"})
+    {
+        SCOPED_TRACE(name);
+        std::string out, err;
+        auto const t0 = std::chrono::steady_clock::now();
+        EXPECT_EQ(command("check " + badCase(name), out, err), 1);
+        double const seconds =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        EXPECT_LT(seconds, 10.0);
+        EXPECT_NE(err.find("key 'bodies[0].spacing'"), std::string::npos) << err;
+        EXPECT_EQ(err.find("bad_alloc"), std::string::npos) << err;
+    }
+}
+
+TEST(InputChecks, NoKokkosThreadBindingAdviceOnStart)
+{
+    // Kokkos 3.4 printed four lines about OMP_PROC_BIND (on stdout; later versions on stderr)
+    // before every command's own output when the variable is unset.
+    std::string out, err;
+    ASSERT_EQ(command("--version", out, err, "env -u OMP_PROC_BIND"), 0) << err;
+    EXPECT_EQ(out.rfind("tlsph ", 0), 0u) << out;
+    EXPECT_EQ(out.find("OMP_PROC_BIND"), std::string::npos) << out;
+    EXPECT_EQ(err.find("OMP_PROC_BIND"), std::string::npos) << err;
+    EXPECT_EQ(err, "");
+}
+} // namespace
