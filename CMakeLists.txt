@@ -52,6 +52,7 @@ endif()
 # ---------------------------------------------------------------- install / package config
 include(CMakePackageConfigHelpers)
 install(DIRECTORY include/tlsph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES scripts/plot_timeseries.py scripts/plot_particles.py DESTINATION ${CMAKE_INSTALL_DATADIR}/tlsph)
 install(EXPORT tlsphTargets NAMESPACE tlsph:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tlsph)
 configure_package_config_file(cmake/tlsphConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/tlsphConfig.cmake

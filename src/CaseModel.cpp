@@ -1,5 +1,7 @@
 #include "CaseModel.hpp"
 
+#include "MeshFill.hpp"
+
 #include <tlsph/Lattice.hpp>
 
 #include <fmt/format.h>
@@ -189,6 +191,47 @@ void parseBodyPhysics(CaseNode const& n, CaseBody& b)
                "'hypoelastic' for a material with plasticity (neo_hookean is elastic only)");
 }
 
+// shape: mesh: the surface in the case's frame (scale, then rotate about x, y, z, then
+// translate), refused at the `file` key when it cannot be read, is not a closed consistently
+// oriented surface, or encloses no volume.
+TriangleMesh parseMesh(CaseNode const& n, std::string const& given, std::string const& path)
+{
+    TriangleMesh m;
+    try
+    {
+        m = readTriangleMesh(path);
+    }
+    catch (std::exception const& e)
+    {
+        n.fail("file", "'" + given + "', which " + e.what(),
+               "a mesh file Assimp reads (STL ASCII or binary, OBJ, PLY, OFF, ...)");
+    }
+    MeshTransform t;
+    t.scale = n.getDouble("scale", 1.0, CaseNode::positive());
+    auto const r = n.getVector("rotate", std::vector<double>{0.0, 0.0, 0.0}, CaseNode::between(-360.0, 360.0));
+    auto const tr = n.getVector("translate", std::vector<double>{0.0, 0.0, 0.0});
+    for (int d = 0; d < 3; ++d)
+    {
+        t.rotateDegrees[d] = r[d];
+        t.translate[d] = tr[d];
+    }
+    transformMesh(m, t);
+    auto const defects = meshDefects(m);
+    if (!defects.ok())
+        n.fail("file",
+               fmt::format("'{}' with {} ({} triangles, coordinates after scale/rotate/translate)",
+                           given, defects.describe(), m.triangles.size()),
+               "a closed surface whose neighbouring triangles are oriented alike");
+    Point3 lo, hi;
+    meshBounds(m, lo, hi);
+    double const box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+    double const v = meshVolume(m);
+    if (!(std::fabs(v) > 1e-9 * box))
+        n.fail("file", fmt::format("'{}' enclosing a volume of {:.4g} (its bounding box: {:.4g})", given, v, box),
+               "a surface that encloses a volume");
+    return m;
+}
+
 CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
                    std::vector<CaseBody> const& earlier)
 {
@@ -210,7 +253,9 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
     if (dim >= 2)
         shapes.push_back("cylinder");
     if (dim == 3)
-        shapes.push_back("sphere");
+        shapes.insert(shapes.end(), {"sphere", "mesh"});
+    if (dim < 3 && n.has("shape") && n.getString("shape") == "mesh")
+        n.fail("shape", "'mesh'", fmt::format("one of {} in {}D (a mesh is a 3D surface)", join(shapes), dim));
     if (dim < 3 && n.has("shape") && n.getString("shape") == "sphere")
         n.fail("shape", "'sphere'",
                fmt::format("one of {} in {}D (in 2D plane strain a disc is a cylinder along z)",
@@ -230,6 +275,8 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
         add({"center", "radius"});
     else if (b.shape == "cylinder")
         dim == 3 ? add({"center", "radius", "axis", "length"}) : add({"center", "radius"});
+    else if (b.shape == "mesh")
+        add({"file", "scale", "rotate", "translate"});
     else
         add({"file"});
     n.allowOnly(allowed);
@@ -262,10 +309,13 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
         fs::path p(f);
         if (p.is_relative())
             p = fs::path(caseDir) / p;
-        if (!fs::exists(p))
-            n.fail("file", "'" + f + "' (no such file: " + p.string() + ")", "a particle CSV file");
+        if (!fs::exists(p) || fs::is_directory(p))
+            n.fail("file", "'" + f + "' (no such file: " + p.string() + ")",
+                   b.shape == "mesh" ? "a mesh file (STL, OBJ, PLY, OFF, ...)" : "a particle CSV file");
         b.file = p.string();
         b.fileWhere = n.child("file").where();
+        if (b.shape == "mesh")
+            b.mesh = std::make_shared<TriangleMesh const>(parseMesh(n, f, b.file));
     }
     b.velocity = toPoint(n.getVector("velocity", std::vector<double>(dim, 0.0)));
     b.materialParameters = parseMaterial(n, b.name, b.model.material);
@@ -622,7 +672,13 @@ BodySize estimateBodySize(CaseBody const& b, int dim)
     Point3 lo = b.lo, hi = b.hi;
     double keep = 1.0; // fraction of the bounding box the shape keeps
     int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;
-    if (b.shape != "box")
+    if (b.shape == "mesh")
+    {
+        meshBounds(*b.mesh, lo, hi);
+        double const box = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2]);
+        keep = box > 0.0 ? std::min(1.0, std::fabs(meshVolume(*b.mesh)) / box) : 1.0;
+    }
+    else if (b.shape != "box")
     {
         for (int d = 0; d < dim; ++d)
         {
@@ -903,6 +959,8 @@ std::vector<Point3> fillBody(CaseBody const& b, int dim, std::vector<double>& vo
         return latticeBox(dim, b.lo, b.hi, dx, b.jitter, seed);
     if (b.shape == "file")
         return readParticleFile(b, dim, volumes);
+    if (b.shape == "mesh")
+        return fillMesh(*b.mesh, dx, b.jitter, seed);
     // Cylinder / sphere: a lattice over the bounding box, cut to the shape.
     Point3 lo = b.center, hi = b.center;
     int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;

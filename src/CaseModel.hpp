@@ -4,6 +4,7 @@
 // found and what was expected.
 #include "CaseReader.hpp"
 #include "MemoryLimit.hpp"
+#include "TriangleMesh.hpp"
 
 #include <tlsph/BodyModel.hpp>
 #include <tlsph/ParticleBuilder.hpp>
@@ -11,6 +12,7 @@
 #include <tlsph/materials/MaterialParameters.hpp>
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,12 +34,14 @@ struct CaseBody
 {
     std::string name, where, path;       // path: "bodies[i]"
     std::string spacingWhere, fileWhere; // file:line:col of the `spacing` and `file` keys
-    std::string shape;               // box, cylinder, sphere, file
+    std::string shape;               // box, cylinder, sphere, file, mesh
     Point3 lo{0, 0, 0}, hi{0, 0, 0}; // box
     Point3 center{0, 0, 0};          // cylinder (centre of its base), sphere (centre)
     double radius = 0.0, length = 0.0;
     int axis = 2;     // cylinder axis in 3D
-    std::string file; // particle CSV (resolved against the case folder)
+    std::string file; // particle CSV or mesh file (resolved against the case folder)
+    // shape: mesh: the surface, read, transformed into the case's frame and checked at parse time
+    std::shared_ptr<TriangleMesh const> mesh;
     double spacing = 0.0, hFactor = 1.2, jitter = 0.0;
     Point3 velocity{0, 0, 0};
     MaterialParameters materialParameters;

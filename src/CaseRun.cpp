@@ -231,19 +231,18 @@ std::string csvHeader(DynamicsCase const& c)
     return h;
 }
 
-std::string findPlotScript()
+// A script of tlsph's: TLSPH_PLOT_SCRIPT's folder, the installed share/tlsph, or the source tree.
+std::string findScript(std::string const& name)
 {
+    std::vector<fs::path> candidates;
     if (char const* env = std::getenv("TLSPH_PLOT_SCRIPT"))
-        return env;
+        candidates.push_back(fs::path(env).parent_path() / name);
     std::error_code ec;
     auto const exe = fs::read_symlink("/proc/self/exe", ec);
-    std::vector<fs::path> candidates;
     if (!ec)
-        candidates.push_back(exe.parent_path().parent_path() / "share" / "tlsph" /
-                             "plot_timeseries.py");
+        candidates.push_back(exe.parent_path().parent_path() / "share" / "tlsph" / name);
     // The source tree this was built from.
-    candidates.push_back(fs::path(__FILE__).parent_path().parent_path() / "scripts" /
-                         "plot_timeseries.py");
+    candidates.push_back(fs::path(__FILE__).parent_path().parent_path() / "scripts" / name);
     for (auto const& c : candidates)
         if (fs::exists(c))
             return c.string();
@@ -252,7 +251,7 @@ std::string findPlotScript()
 
 std::string plotTimeSeries(std::string const& dir)
 {
-    std::string const script = findPlotScript();
+    std::string const script = findScript("plot_timeseries.py");
     if (script.empty())
         return "plots skipped: scripts/plot_timeseries.py not found (set TLSPH_PLOT_SCRIPT)";
     if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
@@ -262,6 +261,23 @@ std::string plotTimeSeries(std::string const& dir)
     if (std::system(cmd.c_str()) != 0)
         return "plots failed: see " + dir + "/plot.log";
     return "plots: " + dir + "/*.png";
+}
+
+// particles.png of `tlsph check --write-particles`: scripts/plot_particles.py.
+std::string plotParticles(std::string const& dir, DynamicsCase const& c)
+{
+    std::string const script = findScript("plot_particles.py");
+    if (script.empty())
+        return "picture skipped: scripts/plot_particles.py not found";
+    if (std::system("/usr/bin/python3 -c 'import matplotlib, h5py' >/dev/null 2>&1") != 0)
+        return "picture skipped: /usr/bin/python3 with matplotlib and h5py is not available";
+    std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "'";
+    for (auto const& b : c.bodies)
+        cmd += " '" + b.name + "'";
+    cmd += " > '" + dir + "/plot.log' 2>&1";
+    if (std::system(cmd.c_str()) != 0)
+        return "picture failed: see " + dir + "/plot.log";
+    return "picture: " + dir + "/particles.png";
 }
 
 void pruneCheckpoints(std::string const& dir, int keep)
@@ -785,7 +801,8 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     return summary;
 }
 
-std::string checkDynamicsCase(CaseNode const& root, double maxMemory)
+std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
+                              std::string const& writeParticles)
 {
     auto const c = parseDynamicsCase(root);
     auto const pb = buildParticles(c, memoryLimit(maxMemory));
@@ -818,6 +835,16 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory)
     }
     CaseSolver solver(pb.build<DeviceMemory>(), bodyModels(c), solverSettings(c));
     checkInitialTimeStep(c, solver);
+    std::string written;
+    if (!writeParticles.empty())
+    {
+        checkOutputDirectory(writeParticles, false);
+        prepareOutputDirectory(writeParticles, false);
+        ParticleOutput frame(writeParticles, c.output.fields);
+        frame.write(hostCopyInGidOrder(solver.particles()), 0, 0.0);
+        written = fmt::format("  initial particles: {}/particles_000000000.h5 and particles.xdmf; {}\n",
+                              writeParticles, plotParticles(writeParticles, c));
+    }
     auto offsets =
         Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), solver.referenceList().offsets);
     long const n = solver.particles().numOwned;
@@ -870,6 +897,7 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory)
     if (c.contact.present)
         out += c.contact.enabled ? "  contact: particle_to_particle penalty\n"
                                  : "  contact: disabled\n";
+    out += written;
     out += "OK\n";
     return out;
 }

@@ -36,7 +36,11 @@ struct RunSummary
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options);
 // Validates the case, builds it and summarises it (bodies, particles, neighbours, time step,
 // estimated steps, run time and memory) without running it. `maxMemory` as in RunOptions.
-std::string checkDynamicsCase(CaseNode const& root, double maxMemory = 0.0);
+// With `writeParticles` (a folder that must not exist or be empty) it also writes the initial
+// particles there, as a run's first frame (particles_000000000.h5, particles.xdmf), and
+// particles.png: three orthogonal views of the cloud coloured by body.
+std::string checkDynamicsCase(CaseNode const& root, double maxMemory = 0.0,
+                              std::string const& writeParticles = "");
 
 // Refuses an output folder that exists and is not empty unless `overwrite` (nothing is created).
 void checkOutputDirectory(std::string const& dir, bool overwrite);

@@ -2,6 +2,8 @@
 // and the fill of the lattice inside it, against bodies whose particles are known exactly (a
 // cube is the box shape's lattice), against analytic volumes (sphere, torus) and against the same
 // mesh in other units. The meshes are written by scripts/make_meshes.py.
+#include "CaseModel.hpp"
+#include "CaseRun.hpp"
 #include "MeshFill.hpp"
 #include "TriangleMesh.hpp"
 
@@ -10,7 +12,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 namespace
@@ -141,5 +146,64 @@ TEST(Mesh, BadMeshesAreNamedWithTheirDefect)
     EXPECT_EQ(tlsph::meshVolume(flat), 0.0);    // ... but no volume
     EXPECT_THROW(tlsph::readTriangleMesh(meshFile("bad_not_a_mesh.stl")), std::runtime_error);
     EXPECT_THROW(tlsph::readTriangleMesh(meshFile("no_such_file.stl")), std::runtime_error);
+}
+
+// The Taylor bar from its STL (cases/taylor_bar/taylor_bar_mesh.yaml) against the same bar as
+// `shape: cylinder` (taylor_bar_coarse.yaml): the same particles (the 64-gon is inscribed, and
+// at 12 particles across no lattice point falls between it and the circle) and, run for 1 us
+// (22 steps), the same energies and momentum.
+TEST(Mesh, TheTaylorBarFromItsStlEqualsTheCylinderShape)
+{
+    namespace fs = std::filesystem;
+    std::string const dir = std::string(TLSPH_SOURCE_DIR) + "/cases/taylor_bar/";
+    auto const out = fs::path(TLSPH_BINARY_DIR) / "test-output" / "host_mesh";
+    fs::create_directories(out);
+    std::vector<std::vector<double>> last;
+    std::vector<std::vector<std::array<double, 3>>> particles;
+    for (std::string const name : {"taylor_bar_mesh", "taylor_bar_coarse"})
+    {
+        std::ifstream in(dir + name + ".yaml");
+        std::stringstream ss;
+        ss << in.rdbuf();
+        std::string text = ss.str();
+        text.replace(text.find("end_time: 8.0e-5"), 16, "end_time: 1.0e-6");
+        auto const mesh = text.find("file: taylor_bar_cylinder_mm.stl");
+        if (mesh != std::string::npos)
+            text.replace(mesh, 32, "file: " + dir + "taylor_bar_cylinder_mm.stl");
+        std::string const file = (out / (name + ".yaml")).string();
+        std::ofstream(file) << text;
+        auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(file));
+        auto const pb = tlsph::buildParticles(c);
+        particles.push_back(pb.X);
+        std::ostringstream log;
+        tlsph::RunOptions o;
+        o.output = (out / name).string();
+        o.overwrite = true;
+        o.plot = false;
+        o.progress = false;
+        o.log = &log;
+        auto const s = tlsph::runDynamicsCase(tlsph::CaseNode::load(file), o);
+        ASSERT_EQ(s.status, "finished") << s.message;
+        std::ifstream ts(o.output + "/timeseries.csv");
+        std::string line, previous;
+        while (std::getline(ts, line))
+            previous = line;
+        std::vector<double> row;
+        std::stringstream rs(previous);
+        for (std::string cell; std::getline(rs, cell, ',');)
+            row.push_back(std::stod(cell));
+        last.push_back(row);
+    }
+    ASSERT_EQ(particles[0].size(), particles[1].size());
+    ASSERT_GT(particles[0].size(), 4000u);
+    for (std::size_t k = 0; k < particles[0].size(); ++k)
+        for (int d = 0; d < 3; ++d)
+            ASSERT_NEAR(particles[0][k][d], particles[1][k][d], 1e-9); // float32 STL vertices
+    // Columns: step, time, dt, kinetic, internal, ..., momentum_z at 14.
+    EXPECT_EQ(last[0][0], last[1][0]);
+    EXPECT_NEAR(last[0][3] / last[1][3], 1.0, 1e-6) << "kinetic energy";
+    EXPECT_NEAR(last[0][4] / last[1][4], 1.0, 1e-5) << "internal energy";
+    EXPECT_NEAR(last[0][14] / last[1][14], 1.0, 1e-6) << "momentum z";
+    EXPECT_LT(last[0][14], 0.0); // still moving towards the wall, slowed: |p| < m v0
 }
 } // namespace

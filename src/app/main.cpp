@@ -1,7 +1,7 @@
 // The tlsph command: run or check a case file, print the build.
 //   tlsph run CASE [--output DIR] [--threads N] [--overwrite] [--restart FILE|DIR]
 //             [--max-memory BYTES] [--no-plot]
-//   tlsph check CASE [--threads N] [--max-memory BYTES]
+//   tlsph check CASE [--threads N] [--max-memory BYTES] [--write-particles DIR]
 //   tlsph --version
 // Exit codes: 0 success, 1 bad input or I/O error (one line on stderr), 2 the run went unstable.
 #include "../CaseReader.hpp"
@@ -76,7 +76,7 @@ int runCase(std::string const& caseFile, tlsph::RunOptions const& options, int t
     }
     if (checkOnly)
     {
-        std::cout << tlsph::checkDynamicsCase(root, options.maxMemory);
+        std::cout << tlsph::checkDynamicsCase(root, options.maxMemory, options.output);
         return 0;
     }
     auto const summary = tlsph::runDynamicsCase(root, options);
@@ -140,6 +140,9 @@ int main(int argc, char* argv[])
     check->add_option("-t,--threads", threads, "Host threads for the timing estimate")
         ->check(positiveThreads);
     check->add_option("--max-memory", maxMemory, maxMemoryHelp);
+    check->add_option("--write-particles", options.output,
+                      "Write the initial particles of every body into this new folder (HDF5 + XDMF, "
+                      "as a run's first frame) with particles.png, three views coloured by body");
 
     try
     {

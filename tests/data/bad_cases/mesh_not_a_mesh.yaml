@@ -1,0 +1,11 @@
+# expect: key 'bodies[0].file' | bad_not_a_mesh.stl' | could not read it as a mesh | expected a mesh file Assimp reads
+problem: dynamics
+dimension: 3
+bodies:
+  - name: part
+    shape: mesh
+    file: ../meshes/bad_not_a_mesh.stl  #<<
+    spacing: 0.1
+    material: steel_elastic
+time:
+  end_time: 1.0e-6
