@@ -183,6 +183,56 @@ void parseBodyPhysics(CaseNode const& n, CaseBody& b)
     }
     m.hourglass = n.getDouble("hourglass", 0.0, CaseNode::between(0.0, 100.0));
     m.spacing = b.spacing;
+    if (auto f = n.optionalChild("pair_failure"))
+    {
+        if (m.formulation != Formulation::TotalLagrangian)
+            n.fail("pair_failure", "a pair failure criterion in an updated Lagrangian body",
+                   "formulation: total_lagrangian (pairs of the reference list break)");
+        f->allowOnly({"criterion", "critical_stretch", "fracture_energy"});
+        f->getChoice("criterion", {"critical_stretch"});
+        if (f->has("critical_stretch") == f->has("fracture_energy"))
+            f->failHere(std::string(f->has("critical_stretch") ? "found both" : "found neither") +
+                        " 'critical_stretch' and 'fracture_energy', expected one of them");
+        m.pairFailure.criterion = PairFailureCriterion::CriticalStretch;
+        if (f->has("critical_stretch"))
+            m.pairFailure.criticalStretch = f->getDouble("critical_stretch", CaseNode::positive());
+        else
+        {
+            if (b.dim < 2)
+                f->fail("fracture_energy", "a fracture energy in 1D",
+                        "'critical_stretch' (the fracture-energy relations are 2D and 3D)");
+            double const G0 = f->getDouble("fracture_energy", CaseNode::positive());
+            double const K = m.material.bulkModulus(), G = m.material.elastic.G;
+            double const nu = (3.0 * K - 2.0 * G) / (2.0 * (3.0 * K + G));
+            double const delta = 2.0 * b.hFactor * b.spacing; // kernel support 2h
+            m.pairFailure.criticalStretch =
+                criticalStretchFromFractureEnergy(b.dim, G0, m.youngsModulus(), nu, delta);
+        }
+    }
+    if (n.has("pre_cracks"))
+    {
+        if (b.dim != 2)
+            n.fail("pre_cracks", fmt::format("pre-cracks in {}D", b.dim), "dimension: 2 (cuts in the plane)");
+        if (m.formulation != Formulation::TotalLagrangian)
+            n.fail("pre_cracks", "pre-cracks in an updated Lagrangian body",
+                   "formulation: total_lagrangian (pairs of the reference list are cut)");
+        for (auto const& c : n.sequence("pre_cracks"))
+        {
+            if (!c.yaml().IsMap())
+                c.failHere("expected a map {from: [x, y], to: [x, y]}");
+            c.allowOnly({"from", "to"});
+            auto const from = c.getVector("from", 2), to = c.getVector("to", 2);
+            if (from == to)
+                c.fail("to", "the same point as 'from'", "a cut of non-zero length");
+            PreCrack pc;
+            for (int d = 0; d < 2; ++d)
+            {
+                pc.from[d] = from[d];
+                pc.to[d] = to[d];
+            }
+            b.preCracks.push_back(pc);
+        }
+    }
     if (m.stressModel == StressModel::NeoHookean &&
         b.model.material.strengthModel != StrengthModel::Elastic)
         n.fail("stress_model", "'neo_hookean'",
@@ -195,9 +245,11 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
     static std::vector<std::string> const common = {
         "name",     "shape",     "spacing",    "material",    "velocity",
         "kernel",   "h_factor",  "correction", "formulation", "stress_model",
-        "momentum", "viscosity", "hourglass",  "jitter"};
+        "momentum", "viscosity", "hourglass",  "jitter",      "pair_failure",
+        "pre_cracks"};
     CaseBody b;
     b.where = n.where();
+    b.dim = dim;
     if (!n.yaml().IsMap())
         n.failHere("expected a map of body keys (name, shape, spacing, material, ...)");
     b.name = n.getString("name");
@@ -447,6 +499,7 @@ std::vector<std::string> outputFieldNames()
             "temperature",
             "damage",
             "failed",
+            "pair_damage",
             "mass",
             "smoothing_length",
             "pressure",
@@ -802,6 +855,12 @@ SolverSettings solverSettings(DynamicsCase const& c)
     for (auto const& bc : c.boundaries)
         if (bc.type == "symmetry_plane")
             s.symmetryPlanes.push_back({bc.axis, bc.position});
+    for (std::size_t b = 0; b < c.bodies.size(); ++b)
+        for (auto pc : c.bodies[b].preCracks)
+        {
+            pc.body = int(b);
+            s.preCracks.push_back(pc);
+        }
     return s;
 }
 

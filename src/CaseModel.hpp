@@ -40,6 +40,8 @@ struct CaseBody
     Point3 velocity{0, 0, 0};
     MaterialParameters materialParameters;
     BodyModel model;
+    int dim = 3;                      // the case's dimension (pair failure relations depend on it)
+    std::vector<PreCrack> preCracks; // cuts broken before the first step (body set by solverSettings)
 };
 
 struct CaseBoundary

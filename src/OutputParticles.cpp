@@ -88,6 +88,8 @@ void writeField(Hdf5File& f, HostParticles const& p, std::string const& name)
         data = scalar(p.temperature, n);
     else if (name == "damage")
         data = scalar(p.damage, n);
+    else if (name == "pair_damage")
+        data = scalar(p.pairDamage, n);
     else if (name == "mass")
         data = scalar(p.mass, n);
     else if (name == "smoothing_length")

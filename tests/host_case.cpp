@@ -216,7 +216,7 @@ void expectSameState(std::string const& a, std::string const& b)
             EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.span() * sizeof(*va.data())), 0)
                 << "field " << name;
         });
-    EXPECT_EQ(fields, 24);
+    EXPECT_EQ(fields, 25);
 }
 
 TEST(CaseRun, RestartedRunEndsBitwiseIdenticalToTheUninterruptedOne)

@@ -125,7 +125,7 @@ void expectIdenticalCheckpoints(std::string const& a, std::string const& b)
             EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.span() * sizeof(*va.data())), 0)
                 << "field " << name;
         });
-    EXPECT_EQ(fields, 24);
+    EXPECT_EQ(fields, 25);
 }
 
 long failedCount(tlsph::Checkpoint const& c)

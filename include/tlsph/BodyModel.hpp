@@ -1,6 +1,7 @@
 #pragma once
 // The physics one body uses, as a copyable struct read inside kernels (one entry per body).
 #include <tlsph/Correction.hpp>
+#include <tlsph/PairFailure.hpp>
 #include <tlsph/SmoothingKernel.hpp>
 #include <tlsph/materials/Material.hpp>
 
@@ -38,6 +39,8 @@ struct BodyModel
     double viscosityLinear = 0.06;   // Cl (LS-DYNA default)
     // Hourglass control (Ganzenmueller 2015), dimensionless coefficient alpha (0: off).
     double hourglass = 0.0;
+    // Brittle fracture: when a reference pair of this body breaks (tlsph/PairFailure.hpp).
+    PairFailure pairFailure;
 
     // Young's modulus, for the hourglass force.
     KOKKOS_INLINE_FUNCTION double youngsModulus() const

@@ -89,6 +89,7 @@ class ParticleSet
         f("temperature", sets.temperature...);
         f("damage", sets.damage...);
         f("failed", sets.failed...);
+        f("pairDamage", sets.pairDamage...);
         f("viscousWork", sets.viscousWork...);
         f("constraint", sets.constraint...);
         f("prescribedV", sets.prescribedV...);
@@ -123,6 +124,8 @@ class ParticleSet
     typename V::Scalar temperature; // [K]
     typename V::Scalar damage;      // Johnson-Cook damage D in [0, 1]
     typename V::Int failed;         // 1 once failed
+    // Broken fraction of the particle's reference pairs (itself excluded): 0 intact, 1 detached.
+    typename V::Scalar pairDamage;
     typename V::Scalar viscousWork; // artificial-viscosity work done on the particle [J]
 
     // Velocity constraints: bit d set = component d prescribed to prescribedV(i, d) * ramp(t).

@@ -19,6 +19,7 @@
 #include <tlsph/DeterministicSum.hpp>
 #include <tlsph/MirrorGhosts.hpp>
 #include <tlsph/NeighborList.hpp>
+#include <tlsph/PairFailure.hpp>
 #include <tlsph/ParticleSet.hpp>
 #include <tlsph/SmallMatrix.hpp>
 #include <tlsph/SolverState.hpp>
@@ -42,6 +43,8 @@ struct SolverSettings
     ContactSettings contact;   // contact between bodies (tlsph/Contact.hpp); off by default
     // Symmetry planes by mirror ghosts (tlsph/MirrorGhosts.hpp); total Lagrangian bodies only.
     std::vector<SymmetryPlane> symmetryPlanes;
+    // Cuts whose crossing reference pairs are broken before the first step (2D; total Lagrangian).
+    std::vector<PreCrack> preCracks;
 };
 
 struct EnergyBalance
@@ -162,6 +165,17 @@ class Solver
     // Breaks the reference pairs of particles that failed (both directions) and recomputes the
     // Shepard factor and B matrix of every row that lost a pair. Returns the pairs broken.
     long breakFailedPairs();
+    // Breaks the reference pairs whose stretch exceeds their body's critical stretch (both
+    // directions, tlsph/PairFailure.hpp) and recomputes the rows that lost a pair. One reduction
+    // when nothing breaks. Returns the pairs broken.
+    long breakStretchedPairs();
+    // Breaks the pairs that cross the pre-cracks of the settings (and their mirror images across
+    // the symmetry planes, for pairs with a mirror particle). Returns the pairs broken.
+    long applyPreCracks();
+    // After pairs broke (rowLostPair_ marks the rows): new C, B and g for those rows, the reverse
+    // gradients, and the pair damage.
+    void updateRowsThatLostPairs();
+    void updatePairDamage();
     void fillReverseGradient();
     // Recomputes C, B and g of the selected rows (all when empty), body by body, from x and volume.
     void recomputeGradientRows(std::vector<char> const& selected, typename Particles::V::Vector const& x,
@@ -180,6 +194,8 @@ class Solver
     Kokkos::View<int*, MemorySpace> reverseReflection_;
     MirrorGhosts<MemorySpace> ghosts_;
     Kokkos::View<int*, MemorySpace> pairMask_;      // per pair: 1 intact, 0 broken (failure)
+    Kokkos::View<int*, MemorySpace> rowLostPair_;   // per owned row: 1 if it lost a pair this step
+    bool anyPairFailure_ = false;                   // some body has a pair failure criterion
     // g_JI stored beside g_IJ, in row I's order: the variational force streams it instead of
     // gathering it through reverse_ (measured: that gather was half the force kernel's time).
     Kokkos::View<double* [3], MemorySpace> gReverse_;

@@ -181,14 +181,28 @@ void Solver<MemorySpace>::setup()
                                     " pairs): particles of one body must share one smoothing length");
 
     fillReverseGradient();
+
+    // Brittle fracture: pair failure criteria and pre-cracks (tlsph/PairFailure.hpp).
+    rowLostPair_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::rowLostPair", n);
+    anyPairFailure_ = false;
+    for (auto const& b : bodiesHost_)
+        anyPairFailure_ = anyPairFailure_ || b.pairFailure.active();
+    if ((anyPairFailure_ || !settings_.preCracks.empty()) && anyUpdatedLagrangian_)
+        throw std::invalid_argument("tlsph::Solver: pair failure and pre-cracks need total Lagrangian "
+                                    "bodies (a reference pair list)");
+    applyPreCracks();
+
     auto const [count, first] = countSingular(space, grad_);
     if (count > 0)
     {
         auto bh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.body);
+        auto Xh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.X);
         throw std::runtime_error(
             "tlsph::Solver: the correction matrix of " + std::to_string(count) +
             " particle(s) is singular (too few or coplanar neighbours), first: particle " +
-            std::to_string(first) + " of body " + std::to_string(bh(first)) +
+            std::to_string(first) + " of body " + std::to_string(bh(first)) + " at X = (" +
+            std::to_string(Xh(first, 0)) + ", " + std::to_string(Xh(first, 1)) + ", " +
+            std::to_string(Xh(first, 2)) + ")" +
             "; use more particles across the body or a larger smoothing length");
     }
     contact_ = Contact<MemorySpace>(p_, bodiesHost_, settings_.contact, dim); // contact between bodies
@@ -708,7 +722,7 @@ long Solver<MemorySpace>::breakFailedPairs()
     auto indices = list_.indices;
     auto mask = pairMask_;
     auto failed = p_.failed;
-    Kokkos::View<int*, MemorySpace> rowChanged("tlsph::Solver::breakFailedPairs::rowChanged", n);
+    auto rowLost = rowLostPair_;
     long broken = 0;
     Kokkos::parallel_reduce(
         "tlsph::Solver::breakFailedPairs", Kokkos::RangePolicy<execution_space>(space, 0, n),
@@ -724,20 +738,200 @@ long Solver<MemorySpace>::breakFailedPairs()
                     ++count;
                 }
             }
-            rowChanged(i) = changed;
+            rowLost(i) = changed;
         },
         broken);
     brokenPairs_ += broken;
     if (broken == 0)
         return 0;
-    // Rows that lost a pair get new C_I, B_I and g from their remaining reference pairs.
-    auto changedHost = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rowChanged);
+    updateRowsThatLostPairs();
+    return broken;
+}
+
+template <class MemorySpace>
+long Solver<MemorySpace>::breakStretchedPairs()
+{
+    if (!anyPairFailure_)
+        return 0;
+    execution_space space;
+    int const n = p_.numOwned;
+    auto offsets = list_.offsets;
+    auto indices = list_.indices;
+    auto mask = pairMask_;
+    auto rowLost = rowLostPair_;
+    auto bodies = bodies_;
+    auto body = p_.body;
+    auto x = p_.x;
+    auto X = p_.X;
+    auto ghostSource = ghosts_.source;
+    auto ghostRefl = ghosts_.reflection;
+    auto ghostCentre = ghosts_.centre;
+    long broken = 0;
+    Kokkos::parallel_reduce(
+        "tlsph::Solver::breakStretchedPairs", Kokkos::RangePolicy<execution_space>(space, 0, n),
+        KOKKOS_LAMBDA(int i, long& count) {
+            PairFailure const criterion = bodies(body(i)).pairFailure;
+            int changed = 0;
+            if (criterion.active())
+                for (PairIndex p = offsets(i); p < offsets(i + 1); ++p)
+                {
+                    int const j = indices(p);
+                    if (j == i || mask(p) == 0)
+                        continue;
+                    // x_J - x_I and X_J - X_I, formed so that the reverse pair (J, I) gets the
+                    // negated bits: for a mirror particle J' of source S across a plane through c,
+                    // the reflected components are 2c - (x_I + x_S), which the reverse pair
+                    // (S, mirror of I) forms from the same sum.
+                    double dx[3], dX[3];
+                    if (j < n)
+                        for (int a = 0; a < 3; ++a)
+                        {
+                            dx[a] = x(j, a) - x(i, a);
+                            dX[a] = X(j, a) - X(i, a);
+                        }
+                    else
+                    {
+                        int const k = j - n, src = ghostSource(k), m = ghostRefl(k);
+                        for (int a = 0; a < 3; ++a)
+                            if ((m >> a) & 1)
+                            {
+                                double const twoC = 2.0 * ghostCentre(k, a);
+                                dx[a] = twoC - (x(i, a) + x(src, a));
+                                dX[a] = twoC - (X(i, a) + X(src, a));
+                            }
+                            else
+                            {
+                                dx[a] = x(src, a) - x(i, a);
+                                dX[a] = X(src, a) - X(i, a);
+                            }
+                    }
+                    if (criterion.breaks(pairStretch(dx, dX)))
+                    {
+                        mask(p) = 0;
+                        changed = 1;
+                        ++count;
+                    }
+                }
+            rowLost(i) = changed;
+        },
+        broken);
+    if (broken == 0)
+        return 0;
+    brokenPairs_ += broken;
+    updateRowsThatLostPairs();
+    return broken;
+}
+
+template <class MemorySpace>
+long Solver<MemorySpace>::applyPreCracks()
+{
+    if (settings_.preCracks.empty())
+        return 0;
+    if (settings_.dim != 2)
+        throw std::invalid_argument("tlsph::Solver: pre-cracks are cuts in the plane (2D); this problem is " +
+                                    std::to_string(settings_.dim) + "D");
+    int const n = p_.numOwned;
+    auto const host = Kokkos::HostSpace();
+    auto X = Kokkos::create_mirror_view_and_copy(host, p_.X);
+    auto body = Kokkos::create_mirror_view_and_copy(host, p_.body);
+    auto offsets = Kokkos::create_mirror_view_and_copy(host, list_.offsets);
+    auto indices = Kokkos::create_mirror_view_and_copy(host, list_.indices);
+    auto reverse = Kokkos::create_mirror_view_and_copy(host, reverse_);
+    auto mask = Kokkos::create_mirror_view_and_copy(host, pairMask_);
+    Kokkos::View<int*, Kokkos::HostSpace> refl("refl", ghosts_.numGhost);
+    Kokkos::View<double* [3], Kokkos::HostSpace> centre("centre", ghosts_.numGhost);
+    if (!ghosts_.empty())
+    {
+        Kokkos::deep_copy(refl, ghosts_.reflection);
+        Kokkos::deep_copy(centre, ghosts_.centre);
+    }
+    for (auto const& c : settings_.preCracks)
+        if (c.body < 0 || c.body >= int(bodiesHost_.size()))
+            throw std::invalid_argument("tlsph::Solver: a pre-crack names body " + std::to_string(c.body) +
+                                        ", which has no body model");
+    Kokkos::View<int*, Kokkos::HostSpace> lost("lost", n);
+    long broken = 0;
+    auto breakPair = [&](PairIndex p)
+    {
+        if (p < 0 || mask(p) == 0)
+            return;
+        mask(p) = 0;
+        ++broken;
+        int const row = int(std::upper_bound(offsets.data(), offsets.data() + n + 1, p) - offsets.data()) - 1;
+        lost(row) = 1;
+    };
+    for (int i = 0; i < n; ++i)
+        for (PairIndex p = offsets(i); p < offsets(i + 1); ++p)
+        {
+            int const j = indices(p);
+            if (j == i || mask(p) == 0)
+                continue;
+            double const a[2] = {X(i, 0), X(i, 1)}, b[2] = {X(j, 0), X(j, 1)};
+            int const k = j - n, m = j >= n ? refl(k) : 0;
+            bool crosses = false;
+            for (auto const& c : settings_.preCracks)
+            {
+                if (c.body != body(i))
+                    continue;
+                crosses = crosses || segmentsCross(a, b, c.from, c.to);
+                if (m != 0) // the whole body holds the cut's mirror image too
+                {
+                    double from[2], to[2];
+                    for (int d = 0; d < 2; ++d)
+                    {
+                        from[d] = Impl::mirrorCoordinate(m, d, centre(k, d), c.from[d]);
+                        to[d] = Impl::mirrorCoordinate(m, d, centre(k, d), c.to[d]);
+                    }
+                    crosses = crosses || segmentsCross(a, b, from, to);
+                }
+            }
+            if (crosses)
+            {
+                breakPair(p);
+                breakPair(reverse(p)); // (J, I) too, whatever the rounding of its own test
+            }
+        }
+    Kokkos::deep_copy(pairMask_, mask);
+    Kokkos::deep_copy(rowLostPair_, lost);
+    brokenPairs_ += broken;
+    if (broken > 0)
+        updateRowsThatLostPairs();
+    return broken;
+}
+
+template <class MemorySpace>
+void Solver<MemorySpace>::updateRowsThatLostPairs()
+{
+    int const n = p_.numOwned;
+    auto lostHost = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), rowLostPair_);
     std::vector<char> selected(n);
     for (int i = 0; i < n; ++i)
-        selected[i] = changedHost(i) != 0;
+        selected[i] = lostHost(i) != 0;
+    // Rows that lost a pair get new C_I, B_I and g from their remaining reference pairs.
     recomputeGradientRows(selected, p_.X, p_.volume0);
     fillReverseGradient();
-    return broken;
+    updatePairDamage();
+}
+
+template <class MemorySpace>
+void Solver<MemorySpace>::updatePairDamage()
+{
+    auto offsets = list_.offsets;
+    auto indices = list_.indices;
+    auto mask = pairMask_;
+    auto damage = p_.pairDamage;
+    Kokkos::parallel_for(
+        "tlsph::Solver::pairDamage", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned),
+        KOKKOS_LAMBDA(int i) {
+            int pairs = 0, broken = 0;
+            for (PairIndex p = offsets(i); p < offsets(i + 1); ++p)
+                if (indices(p) != i)
+                {
+                    ++pairs;
+                    broken += mask(p) == 0;
+                }
+            damage(i) = pairs > 0 ? double(broken) / double(pairs) : 0.0;
+        });
 }
 
 template <class MemorySpace>
@@ -816,6 +1010,7 @@ StepStatus Solver<MemorySpace>::step()
         rebuildUpdatedLagrangian();
     }
     refreshGhostMotion(ghosts_, p_);
+    breakStretchedPairs(); // brittle fracture: before F is formed from the pairs that remain
     computeKinematics(status);
     if (status.ok())
         computeStress(dt, status);

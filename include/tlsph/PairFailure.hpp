@@ -1,0 +1,107 @@
+#pragma once
+// Brittle fracture by breaking reference pairs: a body's pair failure criterion, the stretch of a
+// pair, the critical stretch from a fracture energy, and pre-cracks (pairs broken at the start).
+//
+// A crack is a set of broken pairs of the Total Lagrangian reference neighbour list, as in
+// peridynamics a crack is a set of broken bonds. A pair (I, J) breaks for good when its stretch
+//   s = |x_J - x_I| / |X_J - X_I| - 1
+// exceeds the body's critical stretch s_c; the solver breaks (I, J) and (J, I) in the same step
+// (both rows compute s from exactly negated differences, so they see the same bits). Both sides of
+// a crack keep their strength: only the pairs across it are lost, and the rows that lost pairs get
+// their corrected gradients again from the pairs they keep.
+//
+// s_c may be given directly, or derived from the fracture energy G0 (energy per unit crack area)
+// and the kernel support delta = 2h with the bond-based peridynamic relations, which equate G0 to
+// the energy of the bonds that cross a unit area of crack:
+//   3D:                s_c = sqrt(5 G0 / (9 K delta))          Silling & Askari, Comput. Struct.
+//                                                              83 (2005) 1526, eq. (31)
+//   2D plane stress:   s_c = sqrt(4 pi G0 / (9 E delta))       Ha & Bobaru, Int. J. Fract. 162
+//                                                              (2010) 229, eq. (7)
+//   2D plane strain:   s_c = sqrt(4 pi G0 / (9 E' delta)),  E' = E / (1 - nu^2)
+// tlsph's 2D is plane strain. Its in-plane response is that of plane stress with the plane-strain
+// modulus E' (and nu' = nu / (1 - nu)), and linear fracture mechanics relates the energy release
+// rate to the stress intensity with the same E' (G = K_I^2 / E'), so the plane-stress relation is
+// used with E'. For bond-based peridynamics' own nu = 1/4 this is the plane-strain relation
+// s_c = sqrt(5 pi G0 / (12 E delta)) (micromodulus 48 E / (5 pi delta^3)).
+// The relations are those of bond-based peridynamics; in SPH they give the scale of s_c, not an
+// energy release rate the scheme reproduces exactly (docs/validation.md, cases/kalthoff_winkler).
+#include <tlsph/KokkosCompat.hpp>
+#include <tlsph/Types.hpp>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace tlsph
+{
+enum class PairFailureCriterion
+{
+    None,           // pairs never break by themselves (particle failure may still break them)
+    CriticalStretch // a pair breaks when its stretch exceeds criticalStretch
+};
+
+struct PairFailure
+{
+    PairFailureCriterion criterion = PairFailureCriterion::None;
+    double criticalStretch = 0.0; // s_c
+
+    KOKKOS_INLINE_FUNCTION bool active() const { return criterion != PairFailureCriterion::None; }
+    KOKKOS_INLINE_FUNCTION bool breaks(double stretch) const
+    {
+        return criterion == PairFailureCriterion::CriticalStretch && stretch > criticalStretch;
+    }
+};
+
+// Stretch |dx| / |dX| - 1 of a pair from its current and reference differences (x_J - x_I,
+// X_J - X_I). The squares do not see the sign, so (J, I) with the negated differences gets the
+// same bits.
+KOKKOS_INLINE_FUNCTION double pairStretch(double const dx[3], double const dX[3])
+{
+    double const current = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+    double const reference = dX[0] * dX[0] + dX[1] * dX[1] + dX[2] * dX[2];
+    return math::sqrt(current / reference) - 1.0;
+}
+
+// Critical stretch from the fracture energy G0 [J/m^2] (see above): dim 2 (plane strain) or 3,
+// Young's modulus E, Poisson's ratio nu, kernel support delta = 2h [m].
+inline double criticalStretchFromFractureEnergy(int dim, double G0, double E, double nu, double delta)
+{
+    constexpr double pi = 3.14159265358979323846;
+    if (dim == 3)
+    {
+        double const K = E / (3.0 * (1.0 - 2.0 * nu));
+        return std::sqrt(5.0 * G0 / (9.0 * K * delta));
+    }
+    if (dim == 2)
+    {
+        double const planeStrainModulus = E / (1.0 - nu * nu);
+        return std::sqrt(4.0 * pi * G0 / (9.0 * planeStrainModulus * delta));
+    }
+    throw std::invalid_argument("tlsph: a critical stretch from a fracture energy needs 2D or 3D (got " +
+                                std::to_string(dim) + "D)");
+}
+
+// A pre-crack in 2D: the straight cut from `from` to `to` (reference x, y) in one body. Every
+// reference pair of that body whose segment X_I X_J crosses the cut is broken before the first
+// step (a notch of zero width: both faces keep their material).
+struct PreCrack
+{
+    int body = 0;
+    double from[2] = {0.0, 0.0};
+    double to[2] = {0.0, 0.0};
+};
+
+// Whether the pair segment a-b crosses the cut c-d (2D, x and y): a and b lie on opposite sides
+// of the cut's line and a-b passes within the cut's extent (its ends included). A point exactly on
+// the cut's line counts as lying on its left (seen from c to d), so a row of particles on the
+// line stays joined to the particles on its left and is cut from those on its right, as a
+// zero-width notch between two rows would be.
+inline bool segmentsCross(double const a[2], double const b[2], double const c[2], double const d[2])
+{
+    auto side = [](double const p[2], double const q[2], double const r[2])
+    { return (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0]); };
+    if ((side(c, d, a) >= 0.0) == (side(c, d, b) >= 0.0))
+        return false;
+    return side(a, b, c) * side(a, b, d) <= 0.0;
+}
+} // namespace tlsph

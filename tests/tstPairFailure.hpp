@@ -1,0 +1,219 @@
+// Brittle fracture by pair breaking (tlsph/PairFailure.hpp): a bar pulled slowly breaks when its
+// strain reaches the critical stretch, broken pairs are broken in both directions, and a
+// pre-cracked plate under mode-I loading opens along the crack's line.
+#include "SolverSetup.hpp"
+#include "TestHelpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+namespace
+{
+using ExecSpace = TEST_EXECSPACE;
+using MemSpace = TEST_MEMSPACE;
+using namespace tlsph;
+using tlsph::test::host;
+
+// Pairs whose reverse pair (J, I) has another mask value, over the whole list (owned
+// neighbours, and mirror neighbours through the reverse map).
+long asymmetricPairs(Solver<MemSpace> const& solver)
+{
+    auto offsets = host(solver.referenceList().offsets);
+    auto indices = host(solver.referenceList().indices);
+    auto mask = host(solver.pairMask());
+    int const n = solver.particles().numOwned;
+    long bad = 0;
+    for (int i = 0; i < n; ++i)
+        for (int p = offsets(i); p < offsets(i + 1); ++p)
+        {
+            int const j = indices(p);
+            if (j >= n)
+                continue; // checked by the mirror test through the ghosts' sources
+            int r = -1;
+            for (int q = offsets(j); q < offsets(j + 1); ++q)
+                if (indices(q) == i)
+                    r = q;
+            bad += r < 0 || mask(r) != mask(p);
+        }
+    return bad;
+}
+
+TEST(TLSPH_SUITE(PairFailure), CriticalStretchFromFractureEnergy)
+{
+    // Plane strain with nu = 1/4 (bond-based peridynamics' own Poisson ratio): the micromodulus
+    // c = 48 E / (5 pi delta^3) and G0 = c s_c^2 delta^4 / 4 (Ha & Bobaru 2010, eq. 5-7 with the
+    // plane-strain micromodulus) give s_c = sqrt(5 pi G0 / (12 E delta)).
+    double const pi = 3.14159265358979323846;
+    double const G0 = 42408.0, E = 191e9, delta = 2.4e-3;
+    EXPECT_NEAR(criticalStretchFromFractureEnergy(2, G0, E, 0.25, delta),
+                std::sqrt(5.0 * pi * G0 / (12.0 * E * delta)), 1e-15);
+    // 3D, Silling & Askari 2005: s_c = sqrt(5 G0 / (9 K delta)), K = E / (3 (1 - 2 nu)) = E for
+    // nu = 1/3.
+    EXPECT_NEAR(criticalStretchFromFractureEnergy(3, G0, E, 1.0 / 3.0, delta),
+                std::sqrt(5.0 * G0 / (9.0 * E * delta)), 1e-15);
+    EXPECT_THROW(criticalStretchFromFractureEnergy(1, G0, E, 0.3, delta), std::invalid_argument);
+    // The cut rule: a row on the cut's line stays with its left side.
+    double const c[2] = {0.0, 0.0}, d[2] = {1.0, 0.0};
+    double const on[2] = {0.5, 0.0}, above[2] = {0.5, 1.0}, below[2] = {0.5, -1.0}, past[2] = {2.0, 1.0},
+                 pastBelow[2] = {2.0, -1.0};
+    EXPECT_TRUE(segmentsCross(above, below, c, d));
+    EXPECT_FALSE(segmentsCross(on, above, c, d));
+    EXPECT_TRUE(segmentsCross(on, below, c, d));
+    EXPECT_FALSE(segmentsCross(past, pastBelow, c, d));
+}
+
+// 1D bar, L = 0.1 m, dx = 1 mm, both ends (3 particles each) pulled apart at v0 = 0.05 m/s,
+// ramped linearly over tr = 0.2 ms (about 10 wave transits L / c: quasi-static). The rigid end
+// groups leave a free length L_f = X_inner,right - X_inner,left between their inner particles
+// over which the strain is uniform, eps = 2 d / L_f with the end displacement d = v0 (t - tr / 2)
+// after the ramp. Every pair in the free part has stretch eps, so the first pair breaks at
+//   t* = s_c L_f / (2 v0) + tr / 2.
+TEST(TLSPH_SUITE(PairFailure), SlowlyPulledBarBreaksAtTheCriticalStretch)
+{
+    double const dx = 1e-3, L = 0.1, v0 = 0.05, tr = 2e-4, sc = 1e-3;
+    auto pts = latticeBox(1, {0, 0, 0}, {L, 0, 0}, dx);
+    ParticleBuilder pb(1);
+    pb.addBody(pts, 0, dx, 7850.0, 1.2);
+    double innerLeft = 0.0, innerRight = L;
+    for (std::size_t i = 0; i < pb.size(); ++i)
+    {
+        double const X = pb.X[i][0];
+        if (X < 3 * dx)
+        {
+            pb.constrain(i, 0b001, {-v0, 0, 0});
+            innerLeft = std::max(innerLeft, X);
+        }
+        if (X > L - 3 * dx)
+        {
+            pb.constrain(i, 0b001, {v0, 0, 0});
+            innerRight = std::min(innerRight, X);
+        }
+    }
+    BodyModel body = test::elasticBody(7850.0, 200e9, 0.3, dx);
+    body.pairFailure.criterion = PairFailureCriterion::CriticalStretch;
+    body.pairFailure.criticalStretch = sc;
+    SolverSettings s;
+    s.dim = 1;
+    s.rampTime = tr;
+    Solver<MemSpace> solver(pb.build<MemSpace>(), {body}, s);
+    double const expected = sc * (innerRight - innerLeft) / (2.0 * v0) + 0.5 * tr;
+    double tBreak = -1.0, tBefore = 0.0;
+    double const energyScale = 0.5 * 200e9 * sc * sc * L; // elastic energy at s_c per unit area
+    double worstBalance = 0.0;
+    while (solver.time() < 1.5 * expected)
+    {
+        double const t0 = solver.time();
+        auto const st = solver.step();
+        ASSERT_TRUE(st.ok()) << st.describe();
+        worstBalance = std::max(worstBalance, std::fabs(solver.energy().total()) / energyScale);
+        if (tBreak < 0.0 && solver.brokenPairs() > 0)
+        {
+            tBefore = t0;
+            tBreak = solver.time();
+        }
+    }
+    std::printf("[pair failure] bar: first pair broken in (%.6g, %.6g] us, hand %.6g us (%+.3f %%); "
+                "%ld pairs broken at the end; |energy balance| <= %.3g of the elastic energy at s_c\n",
+                tBefore * 1e6, tBreak * 1e6, expected * 1e6, 100.0 * (tBreak - expected) / expected,
+                solver.brokenPairs(), worstBalance);
+    ASSERT_GT(tBreak, 0.0);
+    // The ramp's waves add a strain of order eps_rate L / c = 2e-5 (2 % of s_c) to the uniform one.
+    EXPECT_NEAR(tBreak, expected, 0.02 * expected);
+    EXPECT_EQ(asymmetricPairs(solver), 0);
+    // The bar is cut through: some particle holds broken pairs, and its damage says which share.
+    auto damage = host(solver.particles().pairDamage);
+    double maxDamage = 0.0;
+    for (int i = 0; i < solver.particles().numOwned; ++i)
+        maxDamage = std::max(maxDamage, damage(i));
+    EXPECT_GT(maxDamage, 0.0);
+    EXPECT_LE(maxDamage, 1.0);
+    // Energy: the work of the ends goes into kinetic and internal energy (what the broken pairs
+    // held stays in the internal energy of their particles: nothing is subtracted).
+    EXPECT_LT(worstBalance, 0.05);
+}
+
+struct PlateResult
+{
+    long preBroken = 0, broken = 0, offLine = 0, asymmetric = 0;
+    double tipX = 0.0;
+    double balance = 0.0; // worst |total energy| / external work
+};
+
+// 2D plane-strain plate 60 x 30 mm, dx = 1 mm, an edge pre-crack along the mid-line y = 15 mm
+// (between two particle rows) from x = 0 to 20 mm; the top and bottom three rows pulled apart
+// (mode I) at 2 m/s each, ramped over 5 us. Elastic steel, s_c = 2e-3.
+PlateResult pullPrecrackedPlate()
+{
+    double const dx = 1e-3, W = 0.06, H = 0.03, a = 0.02, vPull = 2.0;
+    auto pts = latticeBox(2, {0, 0, 0}, {W, H, 0}, dx);
+    ParticleBuilder pb(2);
+    pb.addBody(pts, 0, dx, 7850.0, 1.2);
+    for (std::size_t i = 0; i < pb.size(); ++i)
+    {
+        if (pb.X[i][1] < 3 * dx)
+            pb.constrain(i, 0b010, {0, -vPull, 0});
+        if (pb.X[i][1] > H - 3 * dx)
+            pb.constrain(i, 0b010, {0, vPull, 0});
+    }
+    BodyModel body = test::elasticBody(7850.0, 200e9, 0.3, dx);
+    body.pairFailure.criterion = PairFailureCriterion::CriticalStretch;
+    body.pairFailure.criticalStretch = 2e-3;
+    SolverSettings s;
+    s.dim = 2;
+    s.rampTime = 5e-6;
+    PreCrack crack;
+    crack.from[0] = 0.0;
+    crack.from[1] = 0.5 * H;
+    crack.to[0] = a;
+    crack.to[1] = 0.5 * H;
+    s.preCracks.push_back(crack);
+    Solver<MemSpace> solver(pb.build<MemSpace>(), {body}, s);
+    PlateResult r;
+    r.preBroken = solver.brokenPairs();
+    double const tEnd = 40e-6;
+    while (solver.time() < tEnd)
+    {
+        auto const st = solver.step();
+        EXPECT_TRUE(st.ok()) << st.describe();
+        if (!st.ok())
+            break;
+        auto const e = solver.energy();
+        if (e.external > 0.0)
+            r.balance = std::max(r.balance, std::fabs(e.total()) / e.external);
+    }
+    r.broken = solver.brokenPairs();
+    auto X = host(solver.particles().X);
+    auto offsets = host(solver.referenceList().offsets);
+    auto indices = host(solver.referenceList().indices);
+    auto mask = host(solver.pairMask());
+    int const n = solver.particles().numOwned;
+    for (int i = 0; i < n; ++i)
+        for (int p = offsets(i); p < offsets(i + 1); ++p)
+        {
+            int const j = indices(p);
+            if (mask(p) != 0)
+                continue;
+            bool const across = (X(i, 1) - 0.5 * H) * (X(j, 1) - 0.5 * H) < 0.0;
+            r.offLine += !across;
+            if (across && X(i, 0) > r.tipX)
+                r.tipX = X(i, 0);
+        }
+    r.asymmetric = asymmetricPairs(solver);
+    return r;
+}
+
+TEST(TLSPH_SUITE(PairFailure), PrecrackedPlateOpensAlongTheCrackLine)
+{
+    auto const r = pullPrecrackedPlate();
+    std::printf("[pair failure] mode-I plate: %ld pairs pre-broken, %ld broken at 40 us, %ld of them "
+                "not across the crack line, crack tip at x = %.1f mm (pre-crack 20 mm); worst |energy "
+                "balance| %.3g of the external work\n",
+                r.preBroken, r.broken, r.offLine, r.tipX * 1e3, r.balance);
+    EXPECT_GT(r.preBroken, 0);
+    EXPECT_GT(r.broken, r.preBroken);
+    EXPECT_EQ(r.offLine, 0);
+    EXPECT_EQ(r.asymmetric, 0);
+    EXPECT_GT(r.tipX, 0.03); // the crack ran at least 10 mm beyond the pre-crack
+}
+} // namespace
