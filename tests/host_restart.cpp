@@ -290,6 +290,31 @@ TEST(RestartMatrix, JohnsonCookDamageToFailure)
                   "after the first JC-damage failure"});
 }
 
+// Brittle fracture by pair breaking: a 1D steel bar pulled at both ends (ramped) with a critical
+// stretch of 1e-3. The restart point follows the first broken pair (the mask and the pair damage
+// must come back, and the rows that lost pairs get their gradients again).
+TEST(RestartMatrix, PairBreakingByCriticalStretch)
+{
+    std::string const text =
+        "problem: dynamics\n"
+        "dimension: 1\n"
+        "bodies:\n"
+        "  - {name: bar, shape: box, min: [0.0], max: [0.1], spacing: 1.0e-3,\n"
+        "     material: {strength: elastic, eos: linear, density: 7850.0, youngs_modulus: 2.0e11,\n"
+        "                poisson_ratio: 0.3},\n"
+        "     pair_failure: {criterion: critical_stretch, critical_stretch: 1.0e-3}}\n"
+        "boundary_conditions:\n"
+        "  - {name: left, type: velocity, region: {min: [-1.0], max: [0.003]}, velocity: [-0.05],\n"
+        "     ramp_time: 2.0e-4}\n"
+        "  - {name: right, type: velocity, region: {min: [0.097], max: [1.0]}, velocity: [0.05],\n"
+        "     ramp_time: 2.0e-4}\n"
+        "time: {end_time: 5.6e-4}\n"
+        "output: {interval: 1.0e-4, fields: [velocity, pair_damage]}\n";
+    runMatrixRow({"pair_breaking", text, 250,
+                  [](tlsph::Checkpoint const& c) { return c.solver.brokenPairs > 0; },
+                  "after the first broken pair"});
+}
+
 // Updated Lagrangian (conventional SPH): the neighbour list is searched again every step, so
 // the state is the particle fields alone.
 TEST(RestartMatrix, UpdatedLagrangian)

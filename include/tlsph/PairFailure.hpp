@@ -44,6 +44,10 @@ struct PairFailure
 {
     PairFailureCriterion criterion = PairFailureCriterion::None;
     double criticalStretch = 0.0; // s_c
+    // A particle that has lost this share of its reference pairs loses the rest (becomes debris):
+    // a corrected gradient from a few remaining pairs on one side is ill-conditioned, and its
+    // stress then drives the last pairs unstably. 1: off.
+    double detachDamage = 1.0;
 
     KOKKOS_INLINE_FUNCTION bool active() const { return criterion != PairFailureCriterion::None; }
     KOKKOS_INLINE_FUNCTION bool breaks(double stretch) const

@@ -766,6 +766,7 @@ long Solver<MemorySpace>::breakStretchedPairs()
     auto ghostSource = ghosts_.source;
     auto ghostRefl = ghosts_.reflection;
     auto ghostCentre = ghosts_.centre;
+    auto damage = p_.pairDamage;
     long broken = 0;
     Kokkos::parallel_reduce(
         "tlsph::Solver::breakStretchedPairs", Kokkos::RangePolicy<execution_space>(space, 0, n),
@@ -778,6 +779,14 @@ long Solver<MemorySpace>::breakStretchedPairs()
                     int const j = indices(p);
                     if (j == i || mask(p) == 0)
                         continue;
+                    int const jOwned = j < n ? j : ghostSource(j - n);
+                    if (damage(i) >= criterion.detachDamage || damage(jOwned) >= criterion.detachDamage)
+                    {
+                        mask(p) = 0; // a detached particle: the damage of both ends, same in row J
+                        changed = 1;
+                        ++count;
+                        continue;
+                    }
                     // x_J - x_I and X_J - X_I, formed so that the reverse pair (J, I) gets the
                     // negated bits: for a mirror particle J' of source S across a plane through c,
                     // the reflected components are 2c - (x_I + x_S), which the reverse pair
