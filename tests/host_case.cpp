@@ -6,6 +6,8 @@
 #include "Checkpoint.hpp"
 #include "OutputHdf5.hpp"
 
+#include "HostRunHelpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,6 +21,13 @@
 
 namespace
 {
+using tlsph::test::slurp;
+tlsph::RunSummary run(std::string const& caseFile, std::string const& out,
+                      std::string const& restart = "", long abortAfter = -1, bool overwrite = false)
+{
+    return tlsph::test::runQuietly(caseFile, out, restart, abortAfter, overwrite);
+}
+
 namespace fs = std::filesystem;
 
 std::string scratch(std::string const& name)
@@ -100,28 +109,6 @@ std::vector<std::vector<double>> readCsv(std::string const& path, std::vector<st
         rows.push_back(r);
     }
     return rows;
-}
-
-std::string slurp(std::string const& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-tlsph::RunSummary run(std::string const& caseFile, std::string const& out,
-                      std::string const& restart = "", long abortAfter = -1)
-{
-    std::ostringstream log;
-    tlsph::RunOptions o;
-    o.output = out;
-    o.restart = restart;
-    o.plot = false;
-    o.progress = false;
-    o.log = &log;
-    o.abortAfterSteps = abortAfter;
-    return tlsph::runDynamicsCase(tlsph::CaseNode::load(caseFile), o);
 }
 
 TEST(CaseRun, PistonBarMatchesTheAnalyticWaveAndWritesItsOutput)
@@ -216,7 +203,7 @@ void expectSameState(std::string const& a, std::string const& b)
             EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.span() * sizeof(*va.data())), 0)
                 << "field " << name;
         });
-    EXPECT_EQ(fields, 24);
+    EXPECT_EQ(fields, 25);
 }
 
 TEST(CaseRun, RestartedRunEndsBitwiseIdenticalToTheUninterruptedOne)

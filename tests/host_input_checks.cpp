@@ -6,6 +6,8 @@
 
 #include <tlsph/Lattice.hpp>
 
+#include "HostRunHelpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -17,6 +19,7 @@
 
 namespace
 {
+using tlsph::test::slurp;
 namespace fs = std::filesystem;
 
 std::string scratchDir()
@@ -31,14 +34,6 @@ std::string writeFile(std::string const& name, std::string const& text)
     auto const path = scratchDir() + "/" + name;
     std::ofstream(path) << text;
     return path;
-}
-
-std::string slurp(std::string const& path)
-{
-    std::ifstream in(path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
 }
 
 // Runs the tlsph command (after `env`, e.g. "env -u OMP_PROC_BIND"); returns its exit code,

@@ -4,7 +4,9 @@
 // mesh in other units. The meshes are written by scripts/make_meshes.py.
 #include "CaseModel.hpp"
 #include "CaseRun.hpp"
+#include "HostRunHelpers.hpp"
 #include "MeshFill.hpp"
+#include "OutputHdf5.hpp"
 #include "TriangleMesh.hpp"
 
 #include <tlsph/Lattice.hpp>
@@ -12,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -205,5 +208,27 @@ TEST(Mesh, TheTaylorBarFromItsStlEqualsTheCylinderShape)
     EXPECT_NEAR(last[0][4] / last[1][4], 1.0, 1e-5) << "internal energy";
     EXPECT_NEAR(last[0][14] / last[1][14], 1.0, 1e-6) << "momentum z";
     EXPECT_LT(last[0][14], 0.0); // still moving towards the wall, slowed: |p| < m v0
+}
+
+// `tlsph check --write-particles`: the initial particles as a run's first frame, and the picture.
+TEST(Mesh, CheckWritesTheInitialParticlesBeforeAnyRun)
+{
+    namespace fs = std::filesystem;
+    auto const dir = fs::path(TLSPH_BINARY_DIR) / "test-output" / "host_mesh" / "particles";
+    fs::remove_all(dir);
+    std::string const log = dir.string() + ".log";
+    std::string const cmd = std::string(TLSPH_EXE) + " check " + TLSPH_SOURCE_DIR +
+                            "/cases/taylor_bar/taylor_bar_mesh.yaml --write-particles " + dir.string() +
+                            " > " + log + " 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << tlsph::test::slurp(log);
+    auto const text = tlsph::test::slurp(log);
+    EXPECT_NE(text.find("mesh of 4480 particles"), std::string::npos) << text;
+    auto f = tlsph::Hdf5File::openReadOnly((dir / "particles_000000000.h5").string());
+    EXPECT_EQ(f.dims("x"), (std::vector<std::size_t>{4480, 3}));
+    EXPECT_EQ(f.longAttribute("step"), 0);
+    EXPECT_TRUE(fs::exists(dir / "particles.xdmf"));
+    EXPECT_TRUE(fs::exists(dir / "particles.png")) << text; // python3 + matplotlib + h5py
+    // A folder that is not empty is not written into.
+    EXPECT_NE(std::system(cmd.c_str()), 0);
 }
 } // namespace

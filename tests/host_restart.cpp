@@ -11,6 +11,8 @@
 #include "Checkpoint.hpp"
 #include "OutputHdf5.hpp"
 
+#include "HostRunHelpers.hpp"
+
 #include <gtest/gtest.h>
 
 #include <hdf5.h>
@@ -30,6 +32,13 @@
 
 namespace
 {
+using tlsph::test::slurp;
+tlsph::RunSummary run(std::string const& caseFile, std::string const& out,
+                      std::string const& restart = "", long abortAfter = -1, bool overwrite = false)
+{
+    return tlsph::test::runQuietly(caseFile, out, restart, abortAfter, overwrite);
+}
+
 namespace fs = std::filesystem;
 
 fs::path testRoot()
@@ -52,29 +61,6 @@ std::string writeCase(std::string const& name, std::string const& text)
     auto const path = (dir / (name + ".yaml")).string();
     std::ofstream(path) << text;
     return path;
-}
-
-std::string slurp(std::string const& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
-}
-
-tlsph::RunSummary run(std::string const& caseFile, std::string const& out,
-                      std::string const& restart = "", long abortAfter = -1, bool overwrite = false)
-{
-    std::ostringstream log;
-    tlsph::RunOptions o;
-    o.output = out;
-    o.restart = restart;
-    o.plot = false;
-    o.progress = false;
-    o.log = &log;
-    o.abortAfterSteps = abortAfter;
-    o.overwrite = overwrite;
-    return tlsph::runDynamicsCase(tlsph::CaseNode::load(caseFile), o);
 }
 
 template <class T>
@@ -125,7 +111,7 @@ void expectIdenticalCheckpoints(std::string const& a, std::string const& b)
             EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.span() * sizeof(*va.data())), 0)
                 << "field " << name;
         });
-    EXPECT_EQ(fields, 24);
+    EXPECT_EQ(fields, 25);
 }
 
 long failedCount(tlsph::Checkpoint const& c)
@@ -288,6 +274,31 @@ TEST(RestartMatrix, JohnsonCookDamageToFailure)
     runMatrixRow({"jc_damage", text, 40,
                   [](tlsph::Checkpoint const& c) { return failedCount(c) > 0; },
                   "after the first JC-damage failure"});
+}
+
+// Brittle fracture by pair breaking: a 1D steel bar pulled at both ends (ramped) with a critical
+// stretch of 1e-3. The restart point follows the first broken pair (the mask and the pair damage
+// must come back, and the rows that lost pairs get their gradients again).
+TEST(RestartMatrix, PairBreakingByCriticalStretch)
+{
+    std::string const text =
+        "problem: dynamics\n"
+        "dimension: 1\n"
+        "bodies:\n"
+        "  - {name: bar, shape: box, min: [0.0], max: [0.1], spacing: 1.0e-3,\n"
+        "     material: {strength: elastic, eos: linear, density: 7850.0, youngs_modulus: 2.0e11,\n"
+        "                poisson_ratio: 0.3},\n"
+        "     pair_failure: {criterion: critical_stretch, critical_stretch: 1.0e-3}}\n"
+        "boundary_conditions:\n"
+        "  - {name: left, type: velocity, region: {min: [-1.0], max: [0.003]}, velocity: [-0.05],\n"
+        "     ramp_time: 2.0e-4}\n"
+        "  - {name: right, type: velocity, region: {min: [0.097], max: [1.0]}, velocity: [0.05],\n"
+        "     ramp_time: 2.0e-4}\n"
+        "time: {end_time: 5.6e-4}\n"
+        "output: {interval: 1.0e-4, fields: [velocity, pair_damage]}\n";
+    runMatrixRow({"pair_breaking", text, 250,
+                  [](tlsph::Checkpoint const& c) { return c.solver.brokenPairs > 0; },
+                  "after the first broken pair"});
 }
 
 // Updated Lagrangian (conventional SPH): the neighbour list is searched again every step, so
