@@ -667,14 +667,17 @@ void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit)
                 ? fmt::format(" (all {} bodies: about {} particles, {})", c.bodies.size(),
                               formatCount(particles), formatBytes(bytes))
                 : "";
+        // The key that sets the count: the spacing, or a particle file's rows.
+        bool const file = body.shape == "file";
         throw CaseError(fmt::format(
-            "{}: key '{}.spacing': body '{}' would have about {} particles ({}) needing about {} "
+            "{}: key '{}.{}': body '{}' would have about {} particles ({}) needing about {} "
             "({} per particle at {:.0f} neighbours){}: found {}, expected {}",
-            body.spacingWhere, body.path, body.name, formatCount(s.particles), s.shape,
+            file ? body.fileWhere : body.spacingWhere, body.path, file ? "file" : "spacing",
+            body.name, formatCount(s.particles), s.shape,
             formatBytes(s.particles * s.bytesPerParticle), formatBytes(s.bytesPerParticle),
             s.pairsPerParticle, total, found, expected));
     };
-    std::string const smaller = "a larger spacing or a smaller body";
+    std::string const smaller = "a larger spacing, a smaller body or fewer particle file rows";
     for (std::size_t b = 0; b < c.bodies.size(); ++b)
         if (!(sizes[b].latticePoints <= maxLatticePoints))
             refuse(b, fmt::format("{} lattice points", formatCount(sizes[b].latticePoints)),

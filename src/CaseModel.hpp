@@ -123,7 +123,8 @@ struct BodySize
 BodySize estimateBodySize(CaseBody const& b, int dim);
 
 // Refuses a case whose bodies need more particles or particle pairs than the 32-bit indices
-// address, or more memory than `limit`; the error names the largest body's `spacing` line.
+// address, or more memory than `limit`; the error names the largest body's `spacing` line (a
+// particle file: its `file` line).
 void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit);
 
 // Checks the size (checkCaseSize), fills the bodies with particles (insertion order = global

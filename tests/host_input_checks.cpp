@@ -152,6 +152,30 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
         EXPECT_NE(m.find("found more than the 976.6 KiB of a test limit"), std::string::npos) << m;
     }
     EXPECT_EQ(tlsph::buildParticles(c, {1.0e8, "a test limit"}).size(), 10000u);
+    // A particle file: its rows, reported at its `file` key.
+    writeFile("two.csv", "x\n0.0005\n\n0.0015\n");
+    auto const csvCase = writeFile("two.yaml", "problem: dynamics\n"
+                                               "dimension: 1\n"
+                                               "bodies:\n"
+                                               "  - {name: pair, shape: file, file: two.csv,\n"
+                                               "     spacing: 0.001, material: steel_elastic}\n"
+                                               "time: {end_time: 1.0e-6}\n");
+    auto const two = tlsph::parseDynamicsCase(tlsph::CaseNode::load(csvCase));
+    EXPECT_EQ(tlsph::estimateBodySize(two.bodies[0], 1).particles, 2.0);
+    try
+    {
+        tlsph::buildParticles(two, {1000.0, "a test limit"});
+        FAIL() << "accepted";
+    }
+    catch (tlsph::CaseError const& e)
+    {
+        EXPECT_EQ(std::string(e.what()).rfind(csvCase + ":4:37: key 'bodies[0].file': body 'pair' "
+                                                        "would have about 2 particles (a particle "
+                                                        "file of 2 rows)",
+                                              0),
+                  0u)
+            << e.what();
+    }
 
     std::string out, err;
     EXPECT_EQ(command("check " + file + " --max-memory 1M", out, err), 1);
