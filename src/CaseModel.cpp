@@ -711,6 +711,11 @@ std::string formatCount(double n)
 }
 } // namespace
 
+double estimatedSolverBytes(double particles, double pairs)
+{
+    return particles * bytesPerParticleBase + pairs * bytesPerPair;
+}
+
 BodySize estimateBodySize(CaseBody const& b, int dim)
 {
     BodySize s;

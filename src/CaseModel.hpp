@@ -127,6 +127,9 @@ struct BodySize
     std::string shape; // for messages: "a box of 1 x 0.5 m at spacing 0.001 m"
 };
 BodySize estimateBodySize(CaseBody const& b, int dim);
+// The memory model behind BodySize for a built case: particles (mirror particles included) and
+// reference pairs [bytes].
+double estimatedSolverBytes(double particles, double pairs);
 
 // Refuses a case whose bodies need more particles or particle pairs than the 32-bit indices
 // address, or more memory than `limit`; the error names the largest body's `spacing` line (a

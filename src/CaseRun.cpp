@@ -865,11 +865,9 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         if (!solver.step().ok())
             break;
     double const perStep = t.seconds() / timed;
-    // Memory: the particle fields (24 per-particle arrays: 468 B), the solver's own per-particle
-    // arrays (Fnext, Fdot, radius, hourglass power, Shepard sum, B, status: 236 B) and per pair
-    // (index, reverse index, g, w: 40 B).
+    // Memory: the model of the size guard (estimatedSolverBytes), for the particles and pairs built.
     long const ghosts = solver.particles().numGhost;
-    double const memory = double(n + ghosts) * (468.0 + 236.0) + double(pairs) * 40.0 + double(n + 1) * 4.0;
+    double const memory = estimatedSolverBytes(double(n + ghosts), double(pairs));
     double frameBytes = double(n) * (8 + 4 + 24);
     for (auto const& f : c.output.fields)
         frameBytes +=
