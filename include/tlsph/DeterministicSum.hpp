@@ -13,6 +13,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 
 namespace tlsph
 {
@@ -70,6 +71,8 @@ class DeterministicSum
   private:
     mutable Kokkos::View<double* [N], MemorySpace> partial_;
     mutable Kokkos::View<double[N], MemorySpace> total_;
-    mutable typename Kokkos::View<double[N], MemorySpace>::HostMirror totalHost_;
+    // The host mirror's type, spelled the same in every Kokkos version (5.x has no HostMirror).
+    using TotalView = Kokkos::View<double[N], MemorySpace>;
+    mutable decltype(Kokkos::create_mirror_view(std::declval<TotalView>())) totalHost_;
 };
 } // namespace tlsph
