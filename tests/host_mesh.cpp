@@ -122,7 +122,11 @@ TEST(Mesh, ATorusHasItsVolumeAndItsHole)
     auto const m = scaled("torus.obj", s);
     EXPECT_TRUE(tlsph::meshDefects(m).ok()) << tlsph::meshDefects(m).describe();
     double const vExact = 2.0 * pi * pi * R * r * r, vMesh = tlsph::meshVolume(m);
-    EXPECT_NEAR(vMesh / vExact, 1.0, 0.05); // 30 x 15 quads inscribed in the tube: 0.964
+    // The facets are inscribed: the tube's 15-gon has (15 / 2 pi) sin(2 pi / 15) of the circle's
+    // area, the ring's 30-gon (30 / 2 pi) sin(2 pi / 30) of the circle's length (0.96393).
+    double const inscribed = (15.0 / (2.0 * pi)) * std::sin(2.0 * pi / 15.0) * (30.0 / (2.0 * pi)) *
+                             std::sin(2.0 * pi / 30.0);
+    EXPECT_NEAR(vMesh / vExact, inscribed, 1e-6);
     auto const pts = tlsph::fillMesh(m, dx, 0.0, 1);
     double const v = double(pts.size()) * dx * dx * dx;
     std::printf("[mesh] torus: %zu particles, N dx^3 / V_mesh = %.4f, V_mesh / V_exact = %.4f\n",

@@ -16,8 +16,8 @@ using MemSpace = TEST_MEMSPACE;
 using namespace tlsph;
 using tlsph::test::host;
 
-// Pairs whose reverse pair (J, I) has another mask value, over the whole list (owned
-// neighbours, and mirror neighbours through the reverse map).
+// Pairs between owned particles whose reverse pair (J, I) has another mask value (pairs to mirror
+// particles are left out: the bar has no symmetry plane).
 long asymmetricPairs(Solver<MemSpace> const& solver)
 {
     auto offsets = host(solver.referenceList().offsets);
