@@ -13,6 +13,7 @@
 #include <tlsph/Correction.hpp>
 #include <tlsph/CorrectedGradient.hpp>
 #include <tlsph/SmoothingKernel.hpp>
+#include <tlsph/step/DenseRows.hpp>
 
 #include <Kokkos_Core.hpp>
 
@@ -40,13 +41,13 @@ struct RecomputedGradient
 {
     static constexpr int dim = Dim;
     static constexpr bool factored = true;
-    Kokkos::View<double const* [3], MemorySpace> X;
+    DenseVectors<double const> X;
     Kokkos::View<double const*, MemorySpace> h;
     Kokkos::View<int const*, MemorySpace> body;
     Kokkos::View<GradientOptions const*, MemorySpace> options; // per body: kernel, correction
     // Per row, ghosts included (mirrors of their sources): A_I and c_I.
-    Kokkos::View<double const* [3][3], MemorySpace> A;
-    Kokkos::View<double const* [3], MemorySpace> c;
+    DenseTensors<double const> A;
+    DenseVectors<double const> c;
     bool shepardTerm = false; // some body's c_I is not zero
 
     struct Row
@@ -167,13 +168,13 @@ struct StoredGradient
     static constexpr int dim = Dim;
     static constexpr bool factored = false;
     static constexpr bool shepardTerm = false; // g is read whole: no separate Shepard term
-    Kokkos::View<double const* [3], MemorySpace> X;
+    DenseVectors<double const> X;
     Kokkos::View<double const*, MemorySpace> h;
     Kokkos::View<int const*, MemorySpace> body;
     Kokkos::View<GradientOptions const*, MemorySpace> options;
-    Kokkos::View<double const* [3], MemorySpace> g;        // g_IJ
-    Kokkos::View<double const* [3], MemorySpace> gReverse; // g_JI
-    Kokkos::View<double const*, MemorySpace> hgWeight;     // W(|X_IJ|) / |X_IJ|^2 (hourglass control)
+    DenseVectors<double const> g;        // g_IJ
+    DenseVectors<double const> gReverse; // g_JI
+    DenseScalars<double const> hgWeight; // W(|X_IJ|) / |X_IJ|^2 (hourglass control)
 
     struct Row
     {

@@ -199,7 +199,7 @@ class Solver
     // their mirror rows, the reverse gradients, and the pair damage.
     void updateRowsThatLostPairs();
     void updatePairDamage();
-    void fillReverseGradient();
+    void fillReverseGradient(bool all); // all pairs, or those whose reverse row lost a pair
     // Recomputes C, B (and the stored g) of the rows rowLostPair_ marks (all rows when `all`),
     // from x and volume, each row with its body's kernel and correction; then the mirror rows.
     void recomputeGradientRows(bool all, typename Particles::V::Vector const& x,
@@ -253,6 +253,7 @@ class Solver
     Kokkos::View<double* [3], MemorySpace> hourglassForce_; // last hourglass force, for the work
     Kokkos::View<double*, MemorySpace> hourglassWork_, externalWork_; // per particle, accumulated
     Kokkos::View<double*, MemorySpace> radius_;
+    Kokkos::View<double*, MemorySpace> currentVolume_; // updated Lagrangian: m / rho at the last list build
     bool anyUpdatedLagrangian_ = false;
     bool anyFailureModel_ = false; // some material can fail: its pairs break after the stress
     bool anyHourglass_ = false;

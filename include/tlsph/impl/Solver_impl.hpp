@@ -228,7 +228,9 @@ void Solver<MemorySpace>::rebuildUpdatedLagrangian()
     Kokkos::View<double*, MemorySpace> volume = p_.volume0;
     if (current)
     {
-        volume = Kokkos::View<double*, MemorySpace>("tlsph::Solver::volume", n);
+        if (currentVolume_.extent(0) != std::size_t(n))
+            currentVolume_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::currentVolume", n);
+        volume = currentVolume_;
         auto mass = p_.mass;
         auto rho = p_.rho;
         Kokkos::parallel_for(
@@ -353,8 +355,7 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt)
         k.indices = list_.indices;
         k.g = grad_.g;
         k.v = p_.v;
-        k.mass = p_.mass;
-        k.rho = p_.rho;
+        k.volume = currentVolume_;
         k.F = p_.F;
         k.stress = stress;
         k.flags = flags_;

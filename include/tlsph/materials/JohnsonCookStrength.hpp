@@ -104,7 +104,7 @@ struct JohnsonCookStrength
             // df/dx = -3G - d sigma_y / dx
             double dsy = 0.0;
             if (e > 0.0 && B != 0.0)
-                dsy += B * n * math::pow(e, n - 1.0) * r * theta;
+                dsy += n * (h - A) / e * r * theta; // B n e^(n-1) from h = A + B e^n: no second pow
             if (rate > epsdot0 && x > 0.0)
                 dsy += h * C / x * theta;
             double const df = -3.0 * G - dsy;

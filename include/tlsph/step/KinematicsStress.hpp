@@ -8,6 +8,7 @@
 // Templated on the dimension (no work on inactive components) and the gradient source
 // (tlsph/PairGradient.hpp). Problems go to StepFlags, not to a reduction.
 #include <tlsph/PairGradient.hpp>
+#include <tlsph/step/DenseRows.hpp>
 #include <tlsph/step/StepFlags.hpp>
 #include <tlsph/step/StressUpdate.hpp>
 
@@ -18,11 +19,11 @@ namespace tlsph
 template <int Dim, class Gradient, class MemorySpace>
 struct KinematicsStress
 {
-    Kokkos::View<PairIndex const*, MemorySpace> offsets;
-    Kokkos::View<LocalIndex const*, MemorySpace> indices;
+    DenseScalars<PairIndex const> offsets;
+    DenseScalars<LocalIndex const> indices;
     Gradient grad;
-    typename Views<MemorySpace>::Vector u, v;
-    Kokkos::View<double const*, MemorySpace> volume0;
+    DenseVectors<double const> u, v;
+    DenseScalars<double const> volume0;
     typename Views<MemorySpace>::Tensor F;
     ParticleStress<MemorySpace> stress;
     StepFlags<MemorySpace> flags;

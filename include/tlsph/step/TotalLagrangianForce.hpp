@@ -9,30 +9,64 @@
 // dimension and the gradient source (tlsph/PairGradient.hpp); a broken pair's index is -1 - J.
 #include <tlsph/BodyModel.hpp>
 #include <tlsph/PairGradient.hpp>
+#include <tlsph/step/DenseRows.hpp>
 
 #include <Kokkos_Core.hpp>
 
 namespace tlsph
 {
+namespace Impl
+{
+// The hourglass term's (eps_I + eps_J) . x_IJ / |x_IJ|^2 with eps_I = F_I X_IJ - x_IJ
+// (Ganzenmueller 2015: the part of the pair's motion the deformation gradients do not explain),
+// from d = X_J - X_I; xc gets x_IJ = x_J - x_I. Zero for coincident particles.
+template <int Dim, class Tensors, class Vectors>
+KOKKOS_INLINE_FUNCTION double hourglassStretch(double const (&Fi)[Dim][Dim], Tensors const& F, Vectors const& x,
+                                               double const (&xi)[Dim], int j, double const (&d)[Dim],
+                                               double (&xc)[Dim])
+{
+    double rc2 = 0.0;
+    for (int c = 0; c < Dim; ++c)
+    {
+        xc[c] = x(j, c) - xi[c];
+        rc2 += xc[c] * xc[c];
+    }
+    if (rc2 <= 0.0)
+        return 0.0;
+    double delta = 0.0;
+    for (int c = 0; c < Dim; ++c)
+    {
+        double eps = -2.0 * xc[c];
+        for (int b = 0; b < Dim; ++b)
+            eps += (Fi[c][b] + F(j, c, b)) * d[b];
+        delta += eps * xc[c];
+    }
+    return delta / rc2;
+}
+} // namespace Impl
+
 template <int Dim, class Gradient, class MemorySpace>
 struct TotalLagrangianForce
 {
-    Kokkos::View<PairIndex const*, MemorySpace> offsets;
-    Kokkos::View<LocalIndex const*, MemorySpace> indices;
+    DenseScalars<PairIndex const> offsets;
+    DenseScalars<LocalIndex const> indices;
     Gradient grad;
     Kokkos::View<BodyModel const*, MemorySpace> bodies;
     Kokkos::View<int const*, MemorySpace> body;
-    Kokkos::View<double const* [3][3], MemorySpace> P, F;
-    Kokkos::View<double const* [3], MemorySpace> x;
-    Kokkos::View<double const*, MemorySpace> volume0;
+    DenseTensors<double const> P, F;
+    DenseVectors<double const> x;
+    DenseScalars<double const> volume0;
     // Factored gradients: Q_J = P_J A_J^T and r_J = P_J c_J (tlsph/PairGradient.hpp).
-    Kokkos::View<double const* [3][3], MemorySpace> Q;
-    Kokkos::View<double const* [3], MemorySpace> r;
+    DenseTensors<double const> Q;
+    DenseVectors<double const> r;
     bool anyHourglass = false;
 
     // Internal and hourglass forces of particle i.
-    KOKKOS_INLINE_FUNCTION void operator()(int i, double f[Dim], double fhg[Dim]) const
+    KOKKOS_INLINE_FUNCTION void operator()(int i, double fOut[Dim], double fhgOut[Dim]) const
     {
+        // Sums in locals, not through the output pointers: the compiler cannot keep those in
+        // registers, and a store-to-load chain per pair made the loop latency-bound.
+        double f[Dim], fhg[Dim];
         BodyModel const& model = bodies(body(i));
         bool const variational = model.momentum == MomentumForm::Variational;
         double const alpha = anyHourglass ? model.hourglass : 0.0;
@@ -108,25 +142,9 @@ struct TotalLagrangianForce
             }
             if (alpha > 0.0)
             {
-                // Ganzenmueller (2015): penalise the part of the pair's motion that the
-                // particles' deformation gradients do not explain.
-                double xc[Dim], rc2 = 0.0;
-                for (int c = 0; c < Dim; ++c)
-                {
-                    xc[c] = x(j, c) - xi[c];
-                    rc2 += xc[c] * xc[c];
-                }
-                if (rc2 <= 0.0)
-                    continue;
-                double delta = 0.0;
-                for (int c = 0; c < Dim; ++c)
-                {
-                    double eps = -2.0 * xc[c];
-                    for (int b = 0; b < Dim; ++b)
-                        eps += (Fi[c][b] + F(j, c, b)) * q.d[b];
-                    delta += eps * xc[c];
-                }
-                double const mag = hgScale * vj * grad.hourglassWeight(p, q) * delta / rc2;
+                double xc[Dim];
+                double const mag =
+                    hgScale * vj * grad.hourglassWeight(p, q) * Impl::hourglassStretch<Dim>(Fi, F, x, xi, j, q.d, xc);
                 for (int c = 0; c < Dim; ++c)
                     fhg[c] += mag * xc[c];
             }
@@ -145,7 +163,10 @@ struct TotalLagrangianForce
                 }
         }
         for (int c = 0; c < Dim; ++c)
-            f[c] *= volume0(i);
+        {
+            fOut[c] = f[c] * volume0(i);
+            fhgOut[c] = fhg[c];
+        }
     }
 
 };

@@ -19,7 +19,9 @@ struct UpdatedLagrangianKinematicsStress
     Kokkos::View<LocalIndex const*, MemorySpace> indices;
     Kokkos::View<double const* [3], MemorySpace> g;
     Kokkos::View<double const* [3], MemorySpace> v;
-    Kokkos::View<double const*, MemorySpace> mass, rho;
+    // V_J = m_J / rho_J at the start of the step (the list rebuild): the stress update of this
+    // kernel writes rho, so reading rho(j) here would race with row j's update.
+    Kokkos::View<double const*, MemorySpace> volume;
     typename Views<MemorySpace>::Tensor F;
     ParticleStress<MemorySpace> stress;
     StepFlags<MemorySpace> flags;
@@ -31,7 +33,7 @@ struct UpdatedLagrangianKinematicsStress
         for (PairIndex p = offsets(i); p < offsets(i + 1); ++p)
         {
             int const j = indices(p);
-            double const vol = mass(j) / rho(j);
+            double const vol = volume(j);
             for (int a = 0; a < 3; ++a)
             {
                 double const dv = vol * (v(j, a) - v(i, a));
