@@ -626,6 +626,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     bool const terminal = options.progress && isatty(fileno(stdout)) && options.log == nullptr;
     Kokkos::Timer wall;
     double lastPrint = -1e9;
+    long lastPrintedStep = -1;
     double const tStart = solver.time();
     long const stepStart = solver.stepCount();
     double nextLogFraction = 0.1;
@@ -651,10 +652,11 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                 lastPrint = el;
             }
         }
-        else if (force || frac >= nextLogFraction || el - lastPrint > 30.0)
+        else if ((force && solver.stepCount() != lastPrintedStep) || frac >= nextLogFraction || el - lastPrint > 30.0)
         {
             say(log, line + "\n");
             lastPrint = el;
+            lastPrintedStep = solver.stepCount(); // the closing call does not repeat the last line
             while (nextLogFraction <= frac)
                 nextLogFraction += 0.1;
         }

@@ -57,7 +57,7 @@ Series readSeries(std::string const& path)
         std::vector<double> r;
         std::stringstream ss(line);
         for (std::string c; std::getline(ss, c, ',');)
-            r.push_back(std::stod(c));
+            r.push_back(std::strtod(c.c_str(), nullptr)); // not stod: it throws on subnormal values (1e-310)
         s.rows.push_back(r);
     }
     return s;
@@ -242,6 +242,52 @@ TEST(CasesRegression, SpallCopperMeasuredStrengthCapsTheTension)
 // plate_impact_2d with dx = 0.2 mm (1255 particles instead of 5020).
 // References: 1D impedance match, u = Z_Ti v0 / (Z_Ti + Z_Al) = 338.05 m/s at the interface,
 // stress Z_Al u = 6.05 GPa (Z = rho c_P, plane-strain P-wave modulus); momentum conservation.
+// wave_bar and wave_bar_difference at dx = 0.2 mm (1001 particles instead of 4002), 45 us: the
+// two momentum forms (docs/validation.md). References: the analytic front velocity v0 = 10 m/s
+// and the doubled 2 v0 after the free end's release reaches x = 0.15 m (42.7 us), energy
+// conservation. The variational form gets both; the difference form gets the front but no
+// release (10 m/s where 20 is due) and loses energy conservation at the ends (0.37 in the full run).
+TEST(CasesRegression, WaveBarVariationalReleasesAtTheFreeEndAndTheDifferenceFormDoesNot)
+{
+    double vAfter[2], vFront[2], energyError[2];
+    char const* files[2] = {"wave_bar/wave_bar.yaml", "wave_bar/wave_bar_difference.yaml"};
+    for (int k = 0; k < 2; ++k)
+    {
+        Series ts;
+        auto const s = runReduced(
+            files[k], k == 0 ? "wave_bar_variational" : "wave_bar_difference",
+            [](YAML::Node& r)
+            {
+                r["bodies"][0]["spacing"] = 2.0e-4;
+                r["bodies"][0]["min"][0] = -4.0e-4; // two piston layers at the new spacing
+                r["boundary_conditions"][0]["region"]["min"][0] = -4.0e-4;
+                r["output"]["interval"] = 4.5e-5;
+                r.remove("checkpoint");
+            },
+            ts);
+        ASSERT_EQ(s.status, "finished");
+        auto const t = ts.column("time");
+        auto const v = ts.column("vx_three_quarters");
+        auto const vm = ts.column("vx_middle");
+        vAfter[k] = v.back();
+        // behind the front at x = 0.1 m, before the release returns there (0.1 m + 0.2 m ... 51 us)
+        vFront[k] = 0.0;
+        for (std::size_t i = 0; i < t.size(); ++i)
+            if (t[i] > 30e-6 && t[i] < 31e-6)
+                vFront[k] = vm[i];
+        energyError[k] = s.energyError;
+    }
+    std::printf("[wave bar] v(0.1 m, 30 us) %.4f / %.4f m/s; v(0.15 m, 45 us) %.3f / %.3f m/s (analytic 10, 20); "
+                "energy error %.2e / %.2e (variational / difference)\n",
+                vFront[0], vFront[1], vAfter[0], vAfter[1], energyError[0], energyError[1]);
+    EXPECT_NEAR(vFront[0], 10.0, 0.02);
+    EXPECT_NEAR(vFront[1], 10.0, 0.02);
+    EXPECT_NEAR(vAfter[0], 20.0, 0.5); // 19.70 at this spacing: the release front is smeared over 2h
+    EXPECT_LT(energyError[0], 1e-3);
+    EXPECT_NEAR(vAfter[1], 10.0, 0.5); // the release does not form
+    EXPECT_GT(energyError[1], 0.1);
+}
+
 TEST(CasesRegression, PlateImpact2dInterfaceVelocityStressAndMomentum)
 {
     Series ts;
