@@ -272,6 +272,18 @@ TEST(TLSPH_SUITE(SolverPatch), HourglassControlIsZeroForAffineMotionAndItsWorkIs
 
 namespace
 {
+// The largest |a_m - b_m| and the largest |a_m| of two runs' values.
+std::pair<double, double> largestDifference(std::vector<double> const& a, std::vector<double> const& b)
+{
+    double diff = 0.0, scale = 0.0;
+    for (std::size_t m = 0; m < a.size(); ++m)
+    {
+        diff = std::max(diff, std::fabs(a[m] - b[m]));
+        scale = std::max(scale, std::fabs(a[m]));
+    }
+    return {diff, scale};
+}
+
 TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedGradientsGiveTheSameMotion)
 {
     // The two sources of g_IJ evaluate the same formula in another order (the recomputed one
@@ -307,12 +319,7 @@ TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedGradientsGiveTheSameMotion)
                     for (int c = 0; c < dim; ++c)
                         result[k].push_back(v(i, c));
             }
-            double diff = 0.0, scale = 0.0;
-            for (std::size_t m = 0; m < result[0].size(); ++m)
-            {
-                diff = std::max(diff, std::fabs(result[0][m] - result[1][m]));
-                scale = std::max(scale, std::fabs(result[0][m]));
-            }
+            auto const [diff, scale] = largestDifference(result[0], result[1]);
             ASSERT_GT(scale, 0.1);
             EXPECT_LT(diff, 1e-9 * scale);
             std::printf("[gradient source] %dD: stored vs recomputed after 100 steps: |dv| %.2e of %.2f m/s\n", dim,
@@ -356,12 +363,7 @@ TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedGradientsAgreeWhilePairsBreak)
     }
     EXPECT_GT(broken[0], 20);
     EXPECT_EQ(broken[0], broken[1]);
-    double diff = 0.0, scale = 0.0;
-    for (std::size_t m = 0; m < result[0].size(); ++m)
-    {
-        diff = std::max(diff, std::fabs(result[0][m] - result[1][m]));
-        scale = std::max(scale, std::fabs(result[0][m]));
-    }
+    auto const [diff, scale] = largestDifference(result[0], result[1]);
     ASSERT_GT(scale, 0.1);
     EXPECT_LT(diff, 1e-9 * scale);
     std::printf("[gradient source] breaking pairs: %ld broken; stored vs recomputed after 150 steps: |dv| %.2e "
