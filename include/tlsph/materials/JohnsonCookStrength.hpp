@@ -127,7 +127,7 @@ struct JohnsonCookStrength
                 break;
         }
         // Evaluate at the final iterate so that the returned radius and d eps_p agree.
-        sy = flowStress(epsP + x, x * invDt, T);
+        sy = hardening(epsP + x) * rateFactor(x * invDt) * theta; // flowStress without a second thermal pow
         sigmaY = sy;
         s = (sy / q) * s;
         return x;
