@@ -64,8 +64,8 @@ struct TotalLagrangianForce
     // Internal and hourglass forces of particle i.
     KOKKOS_INLINE_FUNCTION void operator()(int i, double fOut[Dim], double fhgOut[Dim]) const
     {
-        // Sums in locals, not through the output pointers: the compiler cannot keep those in
-        // registers, and a store-to-load chain per pair made the loop latency-bound.
+        // Sums in locals, not through the output pointers: the compiler kept those in memory (a
+        // store and a reload per pair; the gain measured within noise, perf/README.md).
         double f[Dim], fhg[Dim];
         BodyModel const& model = bodies(body(i));
         bool const variational = model.momentum == MomentumForm::Variational;
