@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 namespace
 {
 // 2: solver state (pair mask, hourglass force, contact), checksums and the physics fingerprint.
-int const formatVersion = 4; // 3: per-particle work accumulators, the next step's limit; 4: pair integrity
+int const formatVersion = 5; // 3: per-particle work accumulators, the next step's limit; 4: pair integrity;
+                             // 5: reference rows in global-id order (the pair masks of 4 are in search order)
 
 template <class View>
 std::vector<std::size_t> viewDims(View const& v)

@@ -20,6 +20,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace tlsph
@@ -64,29 +65,18 @@ class HaloExchange
     // True when MPI reads and writes the buffers where they are (the host, or a device-aware MPI).
     bool deviceBuffers() const { return deviceBuffers_; }
 
-    // Sends the rows `send` of `field` (a View of N doubles per row: double*[N] or double*[3][3],
-    // contiguous rows) and writes the rows received into the rows `receive`.
-    template <class View>
-    void exchange(View const& field)
+    // Sends the rows `send` of every field (Views of doubles or ints: one value, a vector or a
+    // tensor per row) and writes the rows received into the rows `receive`: all fields in one
+    // message per neighbour rank (ints travel as doubles, exactly: they are far below 2^53).
+    template <class... Views>
+    void exchange(Views const&... fields)
     {
-        static_assert(std::is_same<typename View::value_type, double>::value, "HaloExchange: fields of doubles");
-        std::size_t row = 1;
-        for (int r = 1; r < int(View::rank); ++r)
-            row *= field.extent(r);
-        if (field.extent(0) > 0 && (!field.span_is_contiguous() || field.span() != field.extent(0) * row))
-            throw std::logic_error("tlsph::HaloExchange: '" + field.label() + "' is not a dense array of rows");
-        int const width = int(row);
-        grow(sendBuffer_, rowsSent() * row, "tlsph::HaloExchange::sendBuffer");
-        grow(receiveBuffer_, rowsReceived() * row, "tlsph::HaloExchange::receiveBuffer");
+        std::size_t const width = (std::size_t(0) + ... + rowWidth(fields));
+        grow(sendBuffer_, rowsSent() * width, "tlsph::HaloExchange::sendBuffer");
+        grow(receiveBuffer_, rowsReceived() * width, "tlsph::HaloExchange::receiveBuffer");
         using exec = typename MemorySpace::execution_space;
-        double* const data = field.data();
-        auto const sendIndex = sendIndex_;
-        auto const sendBuffer = sendBuffer_;
-        Kokkos::parallel_for(
-            "tlsph::HaloExchange::pack", Kokkos::RangePolicy<exec>(0, rowsSent()), KOKKOS_LAMBDA(long k) {
-                for (int c = 0; c < width; ++c)
-                    sendBuffer(std::size_t(k) * width + c) = data[std::size_t(sendIndex(k)) * width + c];
-            });
+        std::size_t offset = 0;
+        (copyRows<true>(fields, width, offset), ...);
         exec().fence(); // the packed buffer is complete before MPI reads it
         double* sendData = sendBuffer_.data();
         double* receiveData = receiveBuffer_.data();
@@ -101,29 +91,82 @@ class HaloExchange
         auto& requests = requests_; // sized once: an exchange allocates nothing on the host
         int const tag = 7301;
         for (std::size_t n = 0; n < ranks_.size(); ++n)
-            MPI_Irecv(receiveData + receiveOffset_[n] * row, int((receiveOffset_[n + 1] - receiveOffset_[n]) * row),
+            MPI_Irecv(receiveData + receiveOffset_[n] * width, int((receiveOffset_[n + 1] - receiveOffset_[n]) * width),
                       MPI_DOUBLE, ranks_[n], tag, comm_, &requests[n]);
         for (std::size_t n = 0; n < ranks_.size(); ++n)
-            MPI_Isend(sendData + sendOffset_[n] * row, int((sendOffset_[n + 1] - sendOffset_[n]) * row), MPI_DOUBLE,
+            MPI_Isend(sendData + sendOffset_[n] * width, int((sendOffset_[n + 1] - sendOffset_[n]) * width), MPI_DOUBLE,
                       ranks_[n], tag, comm_, &requests[ranks_.size() + n]);
         MPI_Waitall(int(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
         if (!deviceBuffers_)
             Kokkos::deep_copy(receiveBuffer_, receiveHost_);
-        auto const receiveIndex = receiveIndex_;
-        auto const receiveBuffer = receiveBuffer_;
-        Kokkos::parallel_for(
-            "tlsph::HaloExchange::unpack", Kokkos::RangePolicy<exec>(0, rowsReceived()), KOKKOS_LAMBDA(long k) {
-                for (int c = 0; c < width; ++c)
-                    data[std::size_t(receiveIndex(k)) * width + c] = receiveBuffer(std::size_t(k) * width + c);
-            });
+        offset = 0;
+        (copyRows<false>(fields, width, offset), ...);
         exec().fence();
-        bytesSent_ += double(rowsSent() * row * sizeof(double));
+        bytesSent_ += double(rowsSent() * width * sizeof(double));
+        ++exchanges_;
     }
 
-    // Bytes this rank has sent over all exchanges.
+    // Bytes this rank has sent over all exchanges, and the exchanges.
     double bytesSent() const { return bytesSent_; }
+    long exchanges() const { return exchanges_; }
 
   private:
+    template <class View>
+    static std::size_t rowWidth(View const& field)
+    {
+        static_assert(std::is_same<typename View::non_const_value_type, double>::value ||
+                          std::is_same<typename View::non_const_value_type, int>::value,
+                      "tlsph::HaloExchange: fields of doubles or ints");
+        static_assert(int(View::rank) >= 1 && int(View::rank) <= 3, "tlsph::HaloExchange: rows of up to 3x3");
+        std::size_t w = 1;
+        for (int r = 1; r < int(View::rank); ++r)
+            w *= field.extent(r);
+        return w;
+    }
+    // Pack (the rows `send` into the send buffer) or unpack (the receive buffer into the rows
+    // `receive`) one field at column `offset` of rows `width` wide.
+    template <bool Pack, class View>
+    void copyRows(View const& field, std::size_t width, std::size_t& offset)
+    {
+        using exec = typename MemorySpace::execution_space;
+        using T = typename View::non_const_value_type;
+        std::size_t const w = rowWidth(field), at = offset;
+        offset += w;
+        auto const index = Pack ? sendIndex_ : receiveIndex_;
+        auto const buffer = Pack ? sendBuffer_ : receiveBuffer_;
+        int const inner = int(View::rank) == 3 ? int(field.extent(2)) : 1;
+        Kokkos::parallel_for(
+            Pack ? "tlsph::HaloExchange::pack" : "tlsph::HaloExchange::unpack",
+            Kokkos::RangePolicy<exec>(0, index.extent(0)), KOKKOS_LAMBDA(long k) {
+                int const i = index(k);
+                double* row = &buffer(std::size_t(k) * width + at);
+                for (int c = 0; c < int(w); ++c)
+                {
+                    if constexpr (int(View::rank) == 1)
+                    {
+                        if constexpr (Pack)
+                            row[c] = double(field(i));
+                        else
+                            field(i) = T(row[c]);
+                    }
+                    else if constexpr (int(View::rank) == 2)
+                    {
+                        if constexpr (Pack)
+                            row[c] = double(field(i, c));
+                        else
+                            field(i, c) = T(row[c]);
+                    }
+                    else
+                    {
+                        if constexpr (Pack)
+                            row[c] = double(field(i, c / inner, c % inner));
+                        else
+                            field(i, c / inner, c % inner) = T(row[c]);
+                    }
+                }
+            });
+    }
+
     static bool mpiTakesDevicePointers()
     {
 #if defined(MPIX_CUDA_AWARE_SUPPORT) && MPIX_CUDA_AWARE_SUPPORT
@@ -157,6 +200,7 @@ class HaloExchange
     Kokkos::View<double*, Kokkos::HostSpace> sendHost_, receiveHost_;
     bool deviceBuffers_ = true;
     double bytesSent_ = 0.0;
+    long exchanges_ = 0;
 };
 } // namespace tlsph
 #endif // TLSPH_HAVE_MPI

@@ -32,12 +32,14 @@ struct SymmetryPlane
 template <class MemorySpace>
 struct MirrorGhosts
 {
-    int numOwned = 0;
+    // The particles before the ghosts, which are their sources: the owned ones (and, on many
+    // ranks, the halo: tlsph/RankParticles.hpp); ghost k is particle numSources + k.
+    int numSources = 0;
     int numGhost = 0;
-    Kokkos::View<int*, MemorySpace> source;        // owned particle each ghost mirrors
+    Kokkos::View<int*, MemorySpace> source;        // particle each ghost mirrors
     Kokkos::View<int*, MemorySpace> reflection;    // bit a set: reflected across the axis-a plane
     Kokkos::View<double* [3], MemorySpace> centre; // a point on each crossed plane (per axis)
-    // ghostOf(i, m): local index of owned particle i's ghost with reflection m (1..7), or -1.
+    // ghostOf(i, m): local index of source particle i's ghost with reflection m (1..7), or -1.
     Kokkos::View<int* [8], MemorySpace> ghostOf;
 
     bool empty() const { return numGhost == 0; }
@@ -67,14 +69,14 @@ ParticleSet<MemorySpace> addMirrorGhosts(ParticleSet<MemorySpace> const& p,
                                          std::vector<SymmetryPlane> const& planes, double range,
                                          MirrorGhosts<MemorySpace>& ghosts);
 
-// Mirrors the source rows of a position view (numOwned + numGhost rows) into its ghost rows.
+// Mirrors the source rows of a position view (numSources + numGhost rows) into its ghost rows.
 template <class MemorySpace, class PositionView>
 void refreshGhostPositions(MirrorGhosts<MemorySpace> const& ghosts, PositionView const& x)
 {
     if (ghosts.empty())
         return;
     using exec = typename MemorySpace::execution_space;
-    int const n = ghosts.numOwned;
+    int const n = ghosts.numSources;
     auto source = ghosts.source;
     auto refl = ghosts.reflection;
     auto centre = ghosts.centre;
@@ -94,7 +96,7 @@ void refreshGhostMotion(MirrorGhosts<MemorySpace> const& ghosts, ParticleSet<Mem
     if (ghosts.empty())
         return;
     using exec = typename MemorySpace::execution_space;
-    int const n = ghosts.numOwned;
+    int const n = ghosts.numSources;
     auto source = ghosts.source;
     auto refl = ghosts.reflection;
     auto centre = ghosts.centre;
@@ -125,7 +127,7 @@ void refreshGhostStress(MirrorGhosts<MemorySpace> const& ghosts, ParticleSet<Mem
     if (ghosts.empty())
         return;
     using exec = typename MemorySpace::execution_space;
-    int const n = ghosts.numOwned;
+    int const n = ghosts.numSources;
     auto source = ghosts.source;
     auto refl = ghosts.reflection;
     auto F = p.F;
@@ -158,7 +160,7 @@ void refreshGhostTensorVector(MirrorGhosts<MemorySpace> const& ghosts, TensorVie
     if (ghosts.empty())
         return;
     using exec = typename MemorySpace::execution_space;
-    int const n = ghosts.numOwned;
+    int const n = ghosts.numSources;
     auto source = ghosts.source;
     auto refl = ghosts.reflection;
     Kokkos::parallel_for(
@@ -185,7 +187,7 @@ void refreshGhostCorrection(MirrorGhosts<MemorySpace> const& ghosts, ScalarView 
     if (ghosts.empty())
         return;
     using exec = typename MemorySpace::execution_space;
-    int const n = ghosts.numOwned;
+    int const n = ghosts.numSources;
     auto source = ghosts.source;
     auto refl = ghosts.reflection;
     Kokkos::parallel_for(
@@ -207,10 +209,10 @@ ParticleSet<MemorySpace> addMirrorGhosts(ParticleSet<MemorySpace> const& p,
                                          std::vector<SymmetryPlane> const& planes, double range,
                                          MirrorGhosts<MemorySpace>& ghosts)
 {
-    int const n = p.numOwned;
+    int const n = p.numTotal(); // every particle of p is a source (owned, and halo on many ranks)
     int const dim = p.dim;
     ghosts = MirrorGhosts<MemorySpace>();
-    ghosts.numOwned = n;
+    ghosts.numSources = n;
     if (planes.empty())
         return p;
     char const axisName[3] = {'x', 'y', 'z'};
@@ -290,7 +292,7 @@ ParticleSet<MemorySpace> addMirrorGhosts(ParticleSet<MemorySpace> const& p,
         Kokkos::deep_copy(ghosts.reflection, rh);
         Kokkos::deep_copy(ghosts.centre, ch);
     }
-    ParticleSet<MemorySpace> out = p.withGhostRoom(ng);
+    ParticleSet<MemorySpace> out = p.withMoreGhosts(ng);
     // Fields that never change: copied once (the reference position mirrored).
     using exec = typename MemorySpace::execution_space;
     auto source = ghosts.source;

@@ -397,6 +397,35 @@ NeighborList<Kokkos::HostSpace> hostCopy(NeighborList<MemorySpace> const& list)
     return h;
 }
 
+// Orders the pairs of every row of a compressed-row list by key(J), ascending (ties keep their
+// search order), in place on the device. The search visits cells in an order that depends on the
+// grid, which is the bounding box of the particles searched: sorted by a global key (the solver's:
+// the global id, mirror particles after their source), a row holds the same pairs in the same
+// order whether its neighbours were searched among all particles or among one rank's part of
+// them, so every sum over it gives the same bits on any number of ranks.
+template <class ExecutionSpace, class MemorySpace, class KeyView>
+void sortRowsByKey(ExecutionSpace const& space, NeighborList<MemorySpace> const& list, KeyView const& key)
+{
+    if (!list.compressedRows())
+        throw std::logic_error("tlsph::sortRowsByKey: a sliced list (sort before slicing)");
+    auto const offsets = list.offsets;
+    auto const indices = list.indices;
+    Kokkos::parallel_for(
+        "tlsph::NeighborList::sortRows", Kokkos::RangePolicy<ExecutionSpace>(space, 0, list.numRows()),
+        KOKKOS_LAMBDA(int i) {
+            // Insertion sort: rows are short (tens of pairs) and mostly in order already.
+            for (PairIndex p = offsets(i) + 1; p < offsets(i + 1); ++p)
+            {
+                LocalIndex const j = indices(p);
+                auto const k = key(j);
+                PairIndex q = p;
+                for (; q > offsets(i) && key(indices(q - 1)) > k; --q)
+                    indices(q) = indices(q - 1);
+                indices(q) = j;
+            }
+        });
+}
+
 // The same list in the sliced layout of width C (PairRows above): pairs keep their order within a
 // row; a padding slot holds -1 - i (a broken self pair of its row: skipped by every test, and
 // never visited, being past the row's end). C = 1 returns the list as it is.

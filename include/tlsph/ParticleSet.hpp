@@ -43,26 +43,10 @@ class ParticleSet
 
     // A new set holding the owned particles of this one, with room for `ghosts` ghosts after
     // them (zero-initialised). This set is not changed.
-    ParticleSet withGhostRoom(LocalIndex ghosts) const
-    {
-        ParticleSet out(dim, numOwned, ghosts);
-        std::pair<std::size_t, std::size_t> const owned(0, std::size_t(numOwned));
-        forEachField(
-            [&owned](char const*, auto& to, auto const& from)
-            {
-                using View = std::remove_reference_t<decltype(to)>;
-                if constexpr (int(View::rank) == 1)
-                    Kokkos::deep_copy(Kokkos::subview(to, owned), Kokkos::subview(from, owned));
-                else if constexpr (int(View::rank) == 2)
-                    Kokkos::deep_copy(Kokkos::subview(to, owned, Kokkos::ALL),
-                                      Kokkos::subview(from, owned, Kokkos::ALL));
-                else
-                    Kokkos::deep_copy(Kokkos::subview(to, owned, Kokkos::ALL, Kokkos::ALL),
-                                      Kokkos::subview(from, owned, Kokkos::ALL, Kokkos::ALL));
-            },
-            out, *this);
-        return out;
-    }
+    ParticleSet withGhostRoom(LocalIndex ghosts) const { return copyRows(numOwned, ghosts); }
+    // A new set holding every particle of this one (its ghosts stay ghosts), with room for
+    // `more` ghosts after them (zero-initialised). This set is not changed.
+    ParticleSet withMoreGhosts(LocalIndex more) const { return copyRows(numTotal(), numGhost + more); }
 
     // Calls f(name, sets.field...) for every per-particle field of the given sets.
     template <class Function, class... Sets>
@@ -131,5 +115,27 @@ class ParticleSet
     // Velocity constraints: bit d set = component d prescribed to prescribedV(i, d) * ramp(t).
     typename V::Int constraint;
     typename V::Vector prescribedV;
+
+  private:
+    // The first `rows` particles of this set, in a new set of numOwned owned ones and `ghosts`.
+    ParticleSet copyRows(LocalIndex rows, LocalIndex ghosts) const
+    {
+        ParticleSet out(dim, numOwned, ghosts);
+        std::pair<std::size_t, std::size_t> const kept(0, std::size_t(rows));
+        forEachField(
+            [&kept](char const*, auto& to, auto const& from)
+            {
+                using View = std::remove_reference_t<decltype(to)>;
+                if constexpr (int(View::rank) == 1)
+                    Kokkos::deep_copy(Kokkos::subview(to, kept), Kokkos::subview(from, kept));
+                else if constexpr (int(View::rank) == 2)
+                    Kokkos::deep_copy(Kokkos::subview(to, kept, Kokkos::ALL), Kokkos::subview(from, kept, Kokkos::ALL));
+                else
+                    Kokkos::deep_copy(Kokkos::subview(to, kept, Kokkos::ALL, Kokkos::ALL),
+                                      Kokkos::subview(from, kept, Kokkos::ALL, Kokkos::ALL));
+            },
+            out, *this);
+        return out;
+    }
 };
 } // namespace tlsph

@@ -27,6 +27,7 @@
 #include <tlsph/PairGradient.hpp>
 #include <tlsph/ParticleSet.hpp>
 #include <tlsph/SmallMatrix.hpp>
+#include <tlsph/SolverRanks.hpp>
 #include <tlsph/SolverState.hpp>
 #include <tlsph/StepStatus.hpp>
 #include <tlsph/step/Axisymmetric.hpp>
@@ -115,8 +116,12 @@ class Solver
     using Particles = ParticleSet<MemorySpace>;
 
     // particles: positions X (= x), velocities, masses, rho0, h, body, constraints filled in;
-    // bodies: one model per body index.
-    Solver(Particles particles, std::vector<BodyModel> const& bodies, SolverSettings const& settings);
+    // bodies: one model per body index. On many ranks (tlsph/RankParticles.hpp), `particles`
+    // holds this rank's owned particles and then its halo, described by `halo`: every rank
+    // constructs its solver with the same case, and every call below that returns a global
+    // quantity (energies, momenta, time step, status, broken pairs) returns it on every rank.
+    Solver(Particles particles, std::vector<BodyModel> const& bodies, SolverSettings const& settings,
+           RankHalo const& halo = RankHalo());
 
     // Advances one step; returns its status (Ok, or what went wrong, where and when).
     StepStatus step();
@@ -124,9 +129,14 @@ class Solver
     StepStatus run(double endTime, long maxSteps);
 
     double time() const { return time_; }
+    // The other ranks of a many-rank run (one rank: ranks().distributed() is false).
+    SolverRanks<MemorySpace> const& ranks() const { return ranks_; }
+    // Rows of the reference list: the owned particles, and on many ranks the halo's first layer.
+    LocalIndex numRows() const { return numRows_; }
     long stepCount() const { return step_; }
     double lastDt() const { return dt_; }
-    // Owned particles [0, numOwned), then the mirror ghosts of the symmetry planes (if any).
+    // Owned particles [0, numOwned), on many ranks the halo, then the mirror ghosts of the
+    // symmetry planes (if any).
     // Mutable access means the state may change: the next step recomputes its time step.
     Particles& particles()
     {
@@ -183,7 +193,7 @@ class Solver
     struct Timers
     {
         double neighbors = 0, kickDrift = 0, kinematicsStress = 0, forceKick = 0, contact = 0, ghosts = 0,
-               pairBreaking = 0;
+               pairBreaking = 0, halo = 0; // halo: the exchanges with other ranks
     };
     Timers const& timers() const { return timers_; }
     // Turns the fenced phase timings on or off (settings().timePhases).
@@ -240,9 +250,19 @@ class Solver
     int pairSliceWidth() const;      // the reference list's slice width (settings, or automatic)
     StepStatus problemStatus(int key, StepStatus status) const;
     void fillHostDetails(StepStatus& status) const;
+    // Many ranks: the halo's rows of what the next kernel reads, after the drift (motion) and
+    // after the stress update (stress state, with the failures of halo particles flagged).
+    void exchangeMotion();
+    void exchangeStressState();
+    // The step's global reduction; a report made on the rank that found it, on every rank.
+    StepReduction reduceStep(Kokkos::MinLoc<double, int>::value_type const& limit, bool problem) const;
+    StepStatus shareStatus(StepStatus status, int from) const;
 
   private:
     Particles p_;
+    SolverRanks<MemorySpace> ranks_;
+    LocalIndex numRows_ = 0; // rows of the reference list (owned, and the halo's first layer)
+    Kokkos::View<int*, MemorySpace> haloFailed_; // many ranks: the halo's failure flags before the exchange
     std::vector<BodyModel> bodiesHost_;
     Kokkos::View<BodyModel*, MemorySpace> bodies_;
     SolverSettings settings_;
@@ -295,6 +315,7 @@ class Solver
     long step_ = 0;
     double dtNext_ = 0.0; // the limit of the current state (before CFL), from the last step
     int dtNextParticle_ = -1;
+    mutable StepReduction dtNextReduction_; // with the rank of its particle
     bool dtNextValid_ = false;
     SolverCounters restoredCounters_; // checked against the accumulators in restoreState
     bool countersRestored_ = false;

@@ -21,6 +21,7 @@ struct StepStatus
     long long gid = -1; // global id
     int body = -1;
     double value = 0.0; // det F, dt, ... the offending number
+    int rank = -1;      // many ranks: the rank that owns the particle (-1: one rank)
 
     bool ok() const { return code == Ok; }
     std::string describe() const
@@ -45,7 +46,7 @@ struct StepStatus
         }
         return what + " at step " + std::to_string(step) + ", t = " + std::to_string(time) +
                " s, particle " + std::to_string(particle) + " (id " + std::to_string(gid) + ", body " +
-               std::to_string(body) + ")";
+               std::to_string(body) + (rank >= 0 ? ", rank " + std::to_string(rank) : std::string()) + ")";
     }
 };
 } // namespace tlsph

@@ -1,7 +1,8 @@
 #pragma once
 // tlsph::Solver's accounts (included by tlsph/Solver.hpp): the bytes every view holds, the
 // counters a checkpoint keeps, and the energy and momentum balances, summed in a fixed order
-// (the same bits at any thread count).
+// (the same bits at any thread count); on many ranks, each rank's sum is added over the ranks
+// (the same to rounding: the per-rank sums are in another order than one rank's).
 #include <tlsph/Solver.hpp>
 
 namespace tlsph
@@ -28,11 +29,12 @@ SolverCounters Solver<MemorySpace>::counters() const
 {
     auto hg = hourglassWork_;
     auto ext = externalWork_;
-    auto const works = sum2_(
+    auto works = sum2_(
         "tlsph::Solver::works", p_.numOwned, KOKKOS_LAMBDA(long i, double* s) {
             s[0] += hg(i);
             s[1] += ext(i);
         });
+    ranks_.sum(works.data(), 2);
     return {time_, dt_, firstDt_, step_, works[0], works[1], dtNextValid_ ? dtNext_ : 0.0,
             dtNextValid_ ? dtNextParticle_ : -1};
 }
@@ -58,12 +60,13 @@ EnergyBalance Solver<MemorySpace>::energy() const
     auto mass = p_.mass;
     auto e = p_.energy;
     auto vw = p_.viscousWork;
-    auto const sums = sum3_(
+    auto sums = sum3_(
         "tlsph::Solver::energy", p_.numOwned, KOKKOS_LAMBDA(long i, double* s) {
             s[0] += 0.5 * mass(i) * (v(i, 0) * v(i, 0) + v(i, 1) * v(i, 1) + v(i, 2) * v(i, 2));
             s[1] += mass(i) * e(i);
             s[2] += vw(i);
         });
+    ranks_.sum(sums.data(), 3);
     SolverCounters const c = counters();
     EnergyBalance b;
     b.kinetic = sums[0];
@@ -78,6 +81,7 @@ EnergyBalance Solver<MemorySpace>::energy() const
         auto fw = fractureWork_;
         b.fracture = sum2_(
             "tlsph::Solver::fractureWork", p_.numOwned, KOKKOS_LAMBDA(long i, double* s) { s[0] += fw(i); })[0];
+        ranks_.sum(&b.fracture, 1);
     }
     return b;
 }
@@ -89,7 +93,7 @@ MomentumBalance Solver<MemorySpace>::momentum() const
     auto x = p_.x;
     auto mass = p_.mass;
     MomentumBalance m;
-    auto const sums = sum6_(
+    auto sums = sum6_(
         "tlsph::Solver::momentum", p_.numOwned, KOKKOS_LAMBDA(long i, double* s) {
             double const mi = mass(i);
             s[0] += mi * v(i, 0);
@@ -99,6 +103,7 @@ MomentumBalance Solver<MemorySpace>::momentum() const
             s[4] += mi * (x(i, 2) * v(i, 0) - x(i, 0) * v(i, 2));
             s[5] += mi * (x(i, 0) * v(i, 1) - x(i, 1) * v(i, 0));
         });
+    ranks_.sum(sums.data(), 6);
     for (int d = 0; d < 3; ++d)
     {
         m.linear[d] = sums[d];

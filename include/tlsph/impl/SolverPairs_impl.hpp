@@ -32,7 +32,9 @@ void Solver<MemorySpace>::findReversePairs()
 {
     // Pair (J, I) of every pair (I, J): the variational force needs g_JI. A ghost J has no row:
     // g_JI is the reflection of g of the pair (source of J, ghost of I with J's reflection).
-    int const n = p_.numOwned;
+    // On many ranks the halo's first-layer rows get theirs too (pre-cracks break both
+    // directions), where the reverse row is here: their pairs into the second layer have none.
+    int const n = p_.numOwned, rowCount = numRows_, first = ghosts_.numSources;
     auto rows = list_.rows();
     auto indices = list_.indices;
     reverse_ = Kokkos::View<PairIndex*, MemorySpace>(Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::reverse"),
@@ -45,19 +47,19 @@ void Solver<MemorySpace>::findReversePairs()
     auto ghostOf = ghosts_.ghostOf;
     int missing = 0;
     Kokkos::parallel_reduce(
-        "tlsph::Solver::setup::reverse", Kokkos::RangePolicy<execution_space>(execution_space(), 0, n),
+        "tlsph::Solver::setup::reverse", Kokkos::RangePolicy<execution_space>(execution_space(), 0, rowCount),
         KOKKOS_LAMBDA(int i, int& miss) {
             for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
             {
                 int row = indices(p), target = i, m = 0;
-                if (row >= n) // a ghost
+                if (row >= first) // a ghost
                 {
-                    m = ghostRefl(row - n);
+                    m = ghostRefl(row - first);
                     target = ghostOf(i, m);
-                    row = ghostSource(row - n);
+                    row = ghostSource(row - first);
                 }
                 PairIndex r = -1;
-                if (target >= 0)
+                if (target >= 0 && row < rowCount)
                     for (PairIndex q = rows.begin(row); q < rows.end(row); q += rows.stride())
                         if (indices(q) == target)
                         {
@@ -66,7 +68,7 @@ void Solver<MemorySpace>::findReversePairs()
                         }
                 reverse(p) = r;
                 reverseRefl(p) = m;
-                miss += r < 0;
+                miss += r < 0 && (i < n || row < rowCount);
             }
         },
         missing);
@@ -92,7 +94,7 @@ void Solver<MemorySpace>::fillReverseGradient(bool all)
             Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::gReverse"), list_.numPairs());
         all = true;
     }
-    int const n = p_.numOwned;
+    int const n = p_.numOwned, first = ghosts_.numSources;
     auto gr = gReverse_;
     auto g = grad_.g;
     auto reverse = reverse_;
@@ -107,7 +109,7 @@ void Solver<MemorySpace>::fillReverseGradient(bool all)
             for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
             {
                 int const j = Impl::pairNeighbour(indices(p));
-                if (!all && rowLost(j < n ? j : ghostSource(j - n)) != RowRecorrected)
+                if (!all && rowLost(j < first ? j : ghostSource(j - first)) != RowRecorrected)
                     continue;
                 PairIndex const r = reverse(p);
                 for (int b = 0; b < 3; ++b)
@@ -153,7 +155,7 @@ void Solver<MemorySpace>::setupPairIntegrity()
     pairIntegrity_ = Kokkos::View<double*, MemorySpace>(
         Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::pairIntegrity"), list_.numPairs());
     pairIntegrityChange_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::pairIntegrityChange", list_.numPairs());
-    rowIntegrityChanged_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::rowIntegrityChanged", p_.numOwned);
+    rowIntegrityChanged_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::rowIntegrityChanged", numRows_);
     fractureWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::fractureWork", p_.numOwned);
     auto phi = pairIntegrity_;
     auto indices = list_.indices;
@@ -177,13 +179,14 @@ template <class MemorySpace>
 long Solver<MemorySpace>::brokenPairs() const
 {
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), brokenCount_);
-    return h(0);
+    return ranks_.sum(long(h(0)));
 }
 
 template <class MemorySpace>
 void Solver<MemorySpace>::breakFailedPairs()
 {
-    int const n = p_.numOwned;
+    // Every row, the halo's first layer too (tlsph/SolverRanks.hpp); the count of the owned rows.
+    int const n = p_.numOwned, rowCount = numRows_;
     auto rows = list_.rows();
     auto indices = list_.indices;
     auto failed = p_.failed;
@@ -193,7 +196,7 @@ void Solver<MemorySpace>::breakFailedPairs()
     auto bodies = bodies_;
     auto body = p_.body;
     Kokkos::parallel_for(
-        "tlsph::Solver::breakFailedPairs", Kokkos::RangePolicy<execution_space>(execution_space(), 0, n),
+        "tlsph::Solver::breakFailedPairs", Kokkos::RangePolicy<execution_space>(execution_space(), 0, rowCount),
         KOKKOS_LAMBDA(int i) {
             if (!flags.anyFailedNow())
             {
@@ -213,7 +216,7 @@ void Solver<MemorySpace>::breakFailedPairs()
             rowLost(i) = broken == 0 ? RowIntact
                          : bodies(body(i)).pairFailure.keepsReferenceCorrection() ? RowKeepsReference
                                                                                   : RowRecorrected;
-            if (broken > 0)
+            if (broken > 0 && i < n)
                 Kokkos::atomic_fetch_add(&count(0), broken);
         });
     updateRowsThatLostPairs();
@@ -222,7 +225,8 @@ void Solver<MemorySpace>::breakFailedPairs()
 template <class MemorySpace>
 void Solver<MemorySpace>::breakStretchedPairs()
 {
-    int const n = p_.numOwned;
+    // Every row, the halo's first layer too (tlsph/SolverRanks.hpp); the count of the owned rows.
+    int const n = p_.numOwned, rowCount = numRows_, first = ghosts_.numSources;
     auto rows = list_.rows();
     auto indices = list_.indices;
     auto rowLost = rowLostPair_;
@@ -240,7 +244,7 @@ void Solver<MemorySpace>::breakStretchedPairs()
     auto dphi = pairIntegrityChange_;
     auto changed = rowIntegrityChanged_;
     Kokkos::parallel_for(
-        "tlsph::Solver::breakStretchedPairs", Kokkos::RangePolicy<execution_space>(execution_space(), 0, n),
+        "tlsph::Solver::breakStretchedPairs", Kokkos::RangePolicy<execution_space>(execution_space(), 0, rowCount),
         KOKKOS_LAMBDA(int i) {
             PairFailure const criterion = bodies(body(i)).pairFailure;
             bool const cohesive = criterion.cohesive();
@@ -271,7 +275,7 @@ void Solver<MemorySpace>::breakStretchedPairs()
                             lower(p, 0.0);
                         continue;
                     }
-                    int const jOwned = j < n ? j : ghostSource(j - n);
+                    int const jOwned = j < first ? j : ghostSource(j - first);
                     if (damage(i) >= criterion.detachDamage || damage(jOwned) >= criterion.detachDamage)
                     {
                         indices(p) = -1 - j; // a detached particle: the damage of both ends, same in row J
@@ -286,7 +290,7 @@ void Solver<MemorySpace>::breakStretchedPairs()
                     // (S, mirror of I) forms from the same sum.
                     double dx[3], dX[3], signJ[3] = {1.0, 1.0, 1.0};
                     int rowJ = j;
-                    if (j < n)
+                    if (j < first)
                         for (int a = 0; a < 3; ++a)
                         {
                             dx[a] = x(j, a) - x(i, a);
@@ -294,7 +298,7 @@ void Solver<MemorySpace>::breakStretchedPairs()
                         }
                     else
                     {
-                        int const k = j - n, src = ghostSource(k), m = ghostRefl(k);
+                        int const k = j - first, src = ghostSource(k), m = ghostRefl(k);
                         rowJ = src;
                         for (int a = 0; a < 3; ++a)
                             signJ[a] = Impl::mirrorSign(m, a);
@@ -345,7 +349,7 @@ void Solver<MemorySpace>::breakStretchedPairs()
             rowLost(i) = broken == 0 ? RowIntact : criterion.keepsReferenceCorrection() ? RowKeepsReference : RowRecorrected;
             if (cohesive)
                 changed(i) = any ? 1 : 0;
-            if (broken > 0)
+            if (broken > 0 && i < n)
                 Kokkos::atomic_fetch_add(&count(0), broken);
         });
     updateRowsThatLostPairs();
@@ -360,7 +364,8 @@ long Solver<MemorySpace>::applyPreCracks()
         throw std::invalid_argument("tlsph::Solver: pre-cracks are cuts in the plane (2D) or through the "
                                     "thickness (3D); this problem is " +
                                     std::to_string(settings_.dim) + "D");
-    int const n = p_.numOwned;
+    // Every row, the halo's first layer too (tlsph/SolverRanks.hpp); the count of the owned rows.
+    int const n = p_.numOwned, rowCount = numRows_, first = ghosts_.numSources;
     auto const host = Kokkos::HostSpace();
     auto X = Kokkos::create_mirror_view_and_copy(host, p_.X);
     auto body = Kokkos::create_mirror_view_and_copy(host, p_.body);
@@ -379,28 +384,29 @@ long Solver<MemorySpace>::applyPreCracks()
         if (c.body < 0 || c.body >= int(bodiesHost_.size()))
             throw std::invalid_argument("tlsph::Solver: a pre-crack names body " + std::to_string(c.body) +
                                         ", which has no body model");
-    Kokkos::View<int*, Kokkos::HostSpace> lost("lost", n);
+    Kokkos::View<int*, Kokkos::HostSpace> lost("lost", rowCount);
     std::vector<int> rowOf(std::size_t(list.numPairs()), -1); // the row of each slot
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < rowCount; ++i)
         for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
             rowOf[std::size_t(p)] = i;
-    long broken = 0;
+    long broken = 0, touched = 0; // pairs of owned rows, of all rows
     auto breakPair = [&](PairIndex p)
     {
         if (p < 0 || indices(p) < 0)
             return;
         indices(p) = -1 - indices(p);
-        ++broken;
+        broken += rowOf[std::size_t(p)] < n;
+        ++touched;
         lost(rowOf[std::size_t(p)]) = RowRecorrected; // a notch is reference geometry: its faces are free surfaces
     };
-    for (int i = 0; i < n; ++i)
+    for (int i = 0; i < rowCount; ++i)
         for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
         {
             int const j = indices(p);
             if (j < 0 || j == i)
                 continue;
             double const a[2] = {X(i, 0), X(i, 1)}, b[2] = {X(j, 0), X(j, 1)};
-            int const k = j - n, m = j >= n ? refl(k) : 0;
+            int const k = j - first, m = j >= first ? refl(k) : 0;
             bool crosses = false;
             for (auto const& c : settings_.preCracks)
             {
@@ -429,9 +435,9 @@ long Solver<MemorySpace>::applyPreCracks()
     auto countHost = Kokkos::create_mirror_view_and_copy(host, brokenCount_);
     countHost(0) += broken;
     Kokkos::deep_copy(brokenCount_, countHost);
-    if (broken > 0)
+    if (touched > 0)
         updateRowsThatLostPairs();
-    return broken;
+    return ranks_.sum(broken);
 }
 
 template <class MemorySpace>
@@ -454,7 +460,7 @@ void Solver<MemorySpace>::updateRowsThatLostPairs()
         auto r = stressR_;
         auto const axisymmetric = axisymmetry();
         Kokkos::parallel_for(
-            "tlsph::Solver::refactorStress", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned),
+            "tlsph::Solver::refactorStress", Kokkos::RangePolicy<execution_space>(execution_space(), 0, numRows_),
             KOKKOS_LAMBDA(int i) {
                 if (rowLost(i) == RowRecorrected)
                 {
@@ -475,7 +481,7 @@ void Solver<MemorySpace>::updatePairDamage()
     auto rowLost = rowLostPair_;
     auto damage = p_.pairDamage;
     Kokkos::parallel_for(
-        "tlsph::Solver::pairDamage", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned),
+        "tlsph::Solver::pairDamage", Kokkos::RangePolicy<execution_space>(execution_space(), 0, numRows_),
         KOKKOS_LAMBDA(int i) {
             if (rowLost(i) == RowIntact)
                 return;

@@ -14,9 +14,13 @@ namespace tlsph
 {
 template <class MemorySpace>
 Solver<MemorySpace>::Solver(Particles particles, std::vector<BodyModel> const& bodies,
-                            SolverSettings const& settings)
-    : p_(particles), bodiesHost_(bodies), settings_(settings)
+                            SolverSettings const& settings, RankHalo const& halo)
+    : p_(particles), ranks_(halo), bodiesHost_(bodies), settings_(settings)
 {
+    if (halo.particles != p_.numGhost || halo.rows > halo.particles)
+        throw std::invalid_argument("tlsph::Solver: the particle set holds " + std::to_string(p_.numGhost) +
+                                    " particles after its owned ones, the halo " + std::to_string(halo.particles) +
+                                    " (" + std::to_string(halo.rows) + " with rows)");
     setup();
 }
 
@@ -25,6 +29,9 @@ void Solver<MemorySpace>::setup()
 {
     execution_space space;
     int const n = p_.numOwned;
+    // The owned particles and the halo (many ranks): every one gets its reference state.
+    int const sources = p_.numTotal();
+    numRows_ = n + ranks_.halo().rows;
     int const dim = settings_.dim;
     if (dim < 1 || dim > 3)
         throw std::invalid_argument("tlsph::Solver: the dimension must be 1, 2 or 3, not " + std::to_string(dim));
@@ -39,6 +46,10 @@ void Solver<MemorySpace>::setup()
     if (numUL != 0 && numUL != int(bodiesHost_.size()))
         throw std::invalid_argument("tlsph::Solver: total and updated Lagrangian bodies cannot be mixed");
     anyUpdatedLagrangian_ = numUL > 0;
+    if (ranks_.distributed() && (anyUpdatedLagrangian_ || settings_.contact.enabled()))
+        throw std::invalid_argument(std::string("tlsph::Solver: ") +
+                                    (anyUpdatedLagrangian_ ? "updated Lagrangian bodies" : "contact between bodies") +
+                                    " cannot run on many ranks yet (run this case on one rank)");
     anyHourglass_ = false;
     anyFailureModel_ = false;
     for (auto const& b : bodiesHost_)
@@ -69,7 +80,7 @@ void Solver<MemorySpace>::setup()
     bool const axisymmetric = settings_.axisymmetric;
     int badBody = -1;
     Kokkos::parallel_reduce(
-        "tlsph::Solver::setup::reference", Kokkos::RangePolicy<execution_space>(space, 0, n),
+        "tlsph::Solver::setup::reference", Kokkos::RangePolicy<execution_space>(space, 0, sources),
         KOKKOS_LAMBDA(int i, int& bad) {
             for (int d = 0; d < 3; ++d)
             {
@@ -107,15 +118,15 @@ void Solver<MemorySpace>::setup()
             if (pl.axis == 0)
                 throw std::invalid_argument("tlsph::Solver: a symmetry plane normal to x (r) in an axisymmetric "
                                             "problem: the axis r = 0 is the solver's own mirror plane");
-        int offAxis = n;
+        int offAxis = sources;
         Kokkos::parallel_reduce(
-            "tlsph::Solver::setup::axis", Kokkos::RangePolicy<execution_space>(space, 0, n),
+            "tlsph::Solver::setup::axis", Kokkos::RangePolicy<execution_space>(space, 0, sources),
             KOKKOS_LAMBDA(int i, int& first) {
                 if (!(X(i, 0) > 0.0) && i < first)
                     first = i;
             },
             Kokkos::Min<int>(offAxis));
-        if (offAxis < n)
+        if (offAxis < sources)
         {
             auto const Xh = Kokkos::create_mirror_view_and_copy(
                 Kokkos::HostSpace(), Kokkos::subview(X, std::make_pair(offAxis, offAxis + 1), Kokkos::ALL));
@@ -134,9 +145,14 @@ void Solver<MemorySpace>::setup()
         double maxH = 0.0;
         auto hh = p_.h;
         Kokkos::parallel_reduce(
-            "tlsph::Solver::setup::maxH", Kokkos::RangePolicy<execution_space>(space, 0, n),
+            "tlsph::Solver::setup::maxH", Kokkos::RangePolicy<execution_space>(space, 0, sources),
             KOKKOS_LAMBDA(int i, double& m) { m = hh(i) > m ? hh(i) : m; }, Kokkos::Max<double>(maxH));
         p_ = addMirrorGhosts(p_, planes, 2.0 * maxH, ghosts_);
+    }
+    else
+    {
+        ghosts_ = MirrorGhosts<MemorySpace>();
+        ghosts_.numSources = sources;
     }
     int const nt = p_.numTotal();
 
@@ -152,7 +168,9 @@ void Solver<MemorySpace>::setup()
     externalWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::externalWork", n);
     flags_ = StepFlags<MemorySpace>("tlsph::Solver::flags");
     brokenCount_ = Kokkos::View<long[1], MemorySpace>("tlsph::Solver::brokenCount");
-    rowLostPair_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::rowLostPair", n);
+    rowLostPair_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::rowLostPair", numRows_);
+    if (ranks_.distributed() && anyFailureModel_)
+        haloFailed_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::haloFailed", sources - n);
     gradientOptions_ = Kokkos::View<GradientOptions*, MemorySpace>("tlsph::Solver::gradientOptions", bodiesHost_.size());
     {
         auto m = Kokkos::create_mirror_view(gradientOptions_);
@@ -238,9 +256,23 @@ void Solver<MemorySpace>::rebuildUpdatedLagrangian()
     so.includeSelf = true;
     so.filter = BodyFilter::SameBody;
     bool const current = anyUpdatedLagrangian_;
-    list_ = buildNeighborList(space, current ? p_.x : p_.X, radius_, p_.body, n, p_.numTotal(), so);
-    if (!current) // the reference list, built once: sliced where that coalesces the loops
+    list_ = buildNeighborList(space, current ? p_.x : p_.X, radius_, p_.body, current ? n : numRows_,
+                              p_.numTotal(), so);
+    if (!current)
+    {
+        // The reference list, built once: each row in global-id order (the same sums on any
+        // number of ranks), then sliced where that coalesces the loops.
+        Kokkos::View<long long*, MemorySpace> key(Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::pairKey"),
+                                                  p_.numTotal());
+        auto const gid = p_.gid;
+        int const firstMirror = ghosts_.numSources;
+        auto const refl = ghosts_.reflection;
+        Kokkos::parallel_for(
+            "tlsph::Solver::setup::pairKey", Kokkos::RangePolicy<execution_space>(space, 0, p_.numTotal()),
+            KOKKOS_LAMBDA(int i) { key(i) = 8 * (long long)gid(i) + (i < firstMirror ? 0 : refl(i - firstMirror)); });
+        sortRowsByKey(space, list_, key);
         list_ = sliceNeighborList(space, list_, pairSliceWidth());
+    }
 
     // Volumes: reference V0 for TL, current m / rho for UL.
     Kokkos::View<double*, MemorySpace> volume = p_.volume0;

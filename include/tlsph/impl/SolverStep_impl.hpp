@@ -278,16 +278,89 @@ double Solver<MemorySpace>::stableTimeStep() const
             }
         },
         Kokkos::MinLoc<double, int>(limit));
-    timeStepParticle_ = limit.loc;
-    return settings_.cfl * limit.val;
+    StepReduction const all = reduceStep(limit, false);
+    dtNextReduction_ = all;
+    timeStepParticle_ = all.limitRank == ranks_.rank() ? limit.loc : -1;
+    return settings_.cfl * all.limit;
+}
+
+template <class MemorySpace>
+StepReduction Solver<MemorySpace>::reduceStep(Kokkos::MinLoc<double, int>::value_type const& limit,
+                                              bool problem) const
+{
+    StepReduction mine;
+    mine.limit = limit.val;
+    if (problem)
+        mine.problemRank = ranks_.rank();
+    return ranks_.reduce(mine);
+}
+
+template <class MemorySpace>
+StepStatus Solver<MemorySpace>::shareStatus(StepStatus status, int from) const
+{
+    if (!ranks_.distributed())
+        return status;
+    ranks_.broadcast(status, from);
+    status.rank = from;
+    return status;
+}
+
+template <class MemorySpace>
+void Solver<MemorySpace>::exchangeMotion()
+{
+    if (!ranks_.distributed())
+        return;
+    if (anyPairFailure_) // the detachment rule reads the pair damage of the rows' neighbours
+        ranks_.exchange(p_.x, p_.u, p_.v, p_.pairDamage);
+    else
+        ranks_.exchange(p_.x, p_.u, p_.v);
+}
+
+template <class MemorySpace>
+void Solver<MemorySpace>::exchangeStressState()
+{
+    if (!ranks_.distributed())
+        return;
+    // The force reads P (and F: hourglass control; Q, r: the factored form), pair breaking the
+    // failure flags and the Cauchy stress.
+    if (stressQ_.extent(0) > 0)
+    {
+        if (anyPairFailure_)
+            ranks_.exchange(p_.F, p_.P, p_.failed, p_.sigma, stressQ_, stressR_);
+        else
+            ranks_.exchange(p_.F, p_.P, p_.failed, stressQ_, stressR_);
+    }
+    else if (anyPairFailure_)
+        ranks_.exchange(p_.F, p_.P, p_.failed, p_.sigma);
+    else
+        ranks_.exchange(p_.F, p_.P, p_.failed);
+    if (haloFailed_.extent(0) == 0)
+        return;
+    // A halo particle that failed in this step's stress update breaks pairs here too: counted
+    // as a failure of this step (StepFlags), as its owner counted it.
+    auto failed = p_.failed;
+    auto before = haloFailed_;
+    auto flags = flags_;
+    int const n = p_.numOwned;
+    Kokkos::parallel_for(
+        "tlsph::Solver::haloFailures", Kokkos::RangePolicy<execution_space>(execution_space(), 0, before.extent(0)),
+        KOKKOS_LAMBDA(int k) {
+            if (failed(n + k) != before(k))
+            {
+                before(k) = failed(n + k);
+                flags.failedNow();
+            }
+        });
 }
 
 template <class MemorySpace>
 void Solver<MemorySpace>::refreshForces()
 {
     StepStatus status;
+    exchangeMotion();
     refreshGhostMotion(ghosts_, p_);
     computeKinematicsStress(0.0, status);
+    exchangeStressState();
     refreshGhostStressState();
     contact_.apply(p_, 0.0); // contact between bodies
     auto const result = forceKick(0.0, time_, false);
@@ -395,13 +468,17 @@ StepStatus Solver<MemorySpace>::step()
     {
         status.code = math::isfinite(dt) && dt > 0.0 ? StepStatus::TimeStepCollapse : StepStatus::NotFinite;
         status.value = dt;
-        status.particle = timeStepParticle_; // the particle that limits the step
+        status.particle = timeStepParticle_; // the particle that limits the step (on its rank)
         fillHostDetails(status);
-        return status;
+        return shareStatus(status, dtNextReduction_.limitRank);
     }
     dt_ = dt;
     double maxMove2 = 0.0;
     kickDrift(dt, time_ + 0.5 * dt, contact_.active() ? &maxMove2 : nullptr);
+    {
+        Impl::PhaseTimer<execution_space> t(timers_.halo, settings_.timePhases);
+        exchangeMotion();
+    }
     if (anyUpdatedLagrangian_)
     {
         Impl::PhaseTimer<execution_space> t(timers_.neighbors, settings_.timePhases);
@@ -417,6 +494,10 @@ StepStatus Solver<MemorySpace>::step()
         breakStretchedPairs();
     }
     launchKinematicsStress(dt);
+    {
+        Impl::PhaseTimer<execution_space> t(timers_.halo, settings_.timePhases);
+        exchangeStressState();
+    }
     {
         Impl::PhaseTimer<execution_space> t(timers_.ghosts, settings_.timePhases);
         refreshGhostStressState();
@@ -434,15 +515,19 @@ StepStatus Solver<MemorySpace>::step()
         contact_.apply(p_, dt, maxMove2); // contact between bodies: its forces, for the force kernel
     }
     auto const [limit, problem] = forceKick(dt, time_ + dt, true);
-    if (problem != StepFlags<MemorySpace>::none)
+    // The step's one wait for the host: on many ranks also its one global reduction.
+    StepReduction const all = reduceStep(limit, problem != StepFlags<MemorySpace>::none);
+    if (all.problemRank != StepReduction::noProblem)
     {
         status.step = step_ + 1;
         status.time = time_ + dt;
         dtNextValid_ = false;
-        return problemStatus(problem, status);
+        return shareStatus(problem != StepFlags<MemorySpace>::none ? problemStatus(problem, status) : status,
+                           all.problemRank);
     }
-    dtNext_ = limit.val;
-    dtNextParticle_ = limit.loc;
+    dtNext_ = all.limit;
+    dtNextParticle_ = all.limitRank == ranks_.rank() ? limit.loc : -1;
+    dtNextReduction_ = all;
     dtNextValid_ = true;
     time_ += dt;
     ++step_;
