@@ -145,57 +145,97 @@ std::vector<PartHalo> partHalos(std::vector<int> const& part, int parts, Neighbo
 }
 
 RankLayout rankLayout(std::vector<int> const& part, int rank, NeighborList<Kokkos::HostSpace> const& list,
-                      std::vector<int> const& ghostSource)
+                      std::vector<int> const& ghostSource, int layers)
 {
     LocalIndex const n = list.numRows();
     if (part.size() != std::size_t(n))
         throw std::invalid_argument("tlsph::rankLayout: " + std::to_string(part.size()) + " parts for " +
                                     std::to_string(n) + " rows");
+    if (layers < 1 || layers > 2)
+        throw std::invalid_argument("tlsph::rankLayout: 1 or 2 halo layers, not " + std::to_string(layers));
     auto const rows = list.rows();
-    RankLayout out;
-    std::vector<std::pair<int, int>> sendTo, receiveFrom; // (rank, global id)
-    for (LocalIndex g = 0; g < n; ++g)
+    int const parts = std::max(rank + 1, part.empty() ? 0 : *std::max_element(part.begin(), part.end()) + 1);
+    auto sourceOf = [&](int j) { return j < n ? j : ghostSource.at(std::size_t(j - n)); };
+    // Every part's halo, layer by layer: (part, particle) pairs, sorted and unique.
+    std::vector<std::vector<int>> layer(std::size_t(layers) * std::size_t(parts));
+    auto const L = [&](int l, int q) -> std::vector<int>& { return layer[std::size_t(l * parts + q)]; };
+    auto neighbours = [&](int i, auto&& f)
     {
-        if (part[std::size_t(g)] != rank)
+        for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
+            f(sourceOf(Impl::pairNeighbour(list.indices(p))));
+    };
+    for (LocalIndex i = 0; i < n; ++i)
+    {
+        int const q = part[std::size_t(i)];
+        neighbours(i, [&](int s) { if (part[std::size_t(s)] != q) L(0, q).push_back(s); });
+    }
+    for (int q = 0; q < parts; ++q)
+    {
+        auto& first = L(0, q);
+        std::sort(first.begin(), first.end());
+        first.erase(std::unique(first.begin(), first.end()), first.end());
+        if (layers < 2)
             continue;
-        out.gid.push_back(g);
-        for (PairIndex p = rows.begin(g); p < rows.end(g); p += rows.stride())
-        {
-            int const j = Impl::pairNeighbour(list.indices(p));
-            int const source = j < n ? j : ghostSource.at(std::size_t(j - n));
-            int const owner = part[std::size_t(source)];
-            if (owner == rank)
-                continue;
-            sendTo.emplace_back(owner, g);
-            receiveFrom.emplace_back(owner, source);
-        }
+        auto& second = L(1, q);
+        for (int s : first)
+            neighbours(s, [&](int t) {
+                if (part[std::size_t(t)] != q && !std::binary_search(first.begin(), first.end(), t))
+                    second.push_back(t);
+            });
+        std::sort(second.begin(), second.end());
+        second.erase(std::unique(second.begin(), second.end()), second.end());
     }
+    RankLayout out;
+    for (LocalIndex g = 0; g < n; ++g)
+        if (part[std::size_t(g)] == rank)
+            out.gid.push_back(g);
     out.numOwned = LocalIndex(out.gid.size());
-    for (auto* v : {&sendTo, &receiveFrom})
-    {
-        std::sort(v->begin(), v->end());
-        v->erase(std::unique(v->begin(), v->end()), v->end());
-    }
     std::vector<LocalIndex> local(std::size_t(n), -1);
     for (LocalIndex k = 0; k < out.numOwned; ++k)
         local[std::size_t(out.gid[std::size_t(k)])] = k;
-    for (auto const& [owner, g] : receiveFrom)
+    // The halo, layer by layer, each by owner, then global id.
+    for (int l = 0; l < layers; ++l)
     {
-        if (out.neighbourRanks.empty() || out.neighbourRanks.back() != owner)
+        std::vector<std::pair<int, int>> byOwner;
+        for (int s : L(l, rank))
+            byOwner.emplace_back(part[std::size_t(s)], s);
+        std::sort(byOwner.begin(), byOwner.end());
+        for (auto const& [owner, s] : byOwner)
         {
-            out.neighbourRanks.push_back(owner);
-            out.receive.emplace_back();
-            out.send.emplace_back();
+            local[std::size_t(s)] = LocalIndex(out.gid.size());
+            out.gid.push_back(s);
         }
-        local[std::size_t(g)] = LocalIndex(out.gid.size());
-        out.receive.back().push_back(LocalIndex(out.gid.size()));
-        out.gid.push_back(g);
+        if (l == 0)
+            out.numRows = LocalIndex(out.gid.size());
     }
-    for (auto const& [owner, g] : sendTo)
+    // Sent to q: the owned particles in q's halo; received from q: q's particles in this halo;
+    // both in global-id order (the order both sides agree on).
+    for (int q = 0; q < parts; ++q)
     {
-        auto const k = std::size_t(std::find(out.neighbourRanks.begin(), out.neighbourRanks.end(), owner) -
-                                   out.neighbourRanks.begin());
-        out.send.at(k).push_back(local[std::size_t(g)]);
+        if (q == rank)
+            continue;
+        std::vector<LocalIndex> send, receive;
+        std::vector<int> theirs, mine;
+        for (int l = 0; l < layers; ++l)
+        {
+            for (int s : L(l, q))
+                if (part[std::size_t(s)] == rank)
+                    theirs.push_back(s);
+            for (int s : L(l, rank))
+                if (part[std::size_t(s)] == q)
+                    mine.push_back(s);
+        }
+        std::sort(theirs.begin(), theirs.end());
+        std::sort(mine.begin(), mine.end());
+        for (int s : theirs)
+            send.push_back(local[std::size_t(s)]);
+        for (int s : mine)
+            receive.push_back(local[std::size_t(s)]);
+        if (send.empty() && receive.empty())
+            continue;
+        out.neighbourRanks.push_back(q);
+        out.send.push_back(std::move(send));
+        out.receive.push_back(std::move(receive));
     }
     return out;
 }

@@ -71,17 +71,20 @@ if(TLSPH_HOST_TESTS)
   set_tests_properties(host PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS unit)
 endif()
 
-# The halo exchange under MPI: mpirun with 2 and 3 ranks (3 oversubscribe a 2-core machine).
+# The halo exchange and the solver under MPI: mpirun with 2 and 3 ranks (3 oversubscribe a
+# 2-core machine).
 # Open MPI refuses root without OMPI_ALLOW_RUN_AS_ROOT (CI containers run as root).
 if(TLSPH_HAVE_MPI)
-  add_executable(tlsph_mpi_tests ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_halo.cpp)
+  add_executable(tlsph_mpi_tests ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_main.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_halo.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_solver.cpp)
+  target_include_directories(tlsph_mpi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(tlsph_mpi_tests PRIVATE tlsph GTest::gtest)
   target_compile_options(tlsph_mpi_tests PRIVATE ${TLSPH_WARNINGS})
   foreach(ranks 2 3)
-    add_test(NAME mpi_halo_${ranks}ranks
+    add_test(NAME mpi_${ranks}ranks
       COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${ranks} ${MPIEXEC_PREFLAGS}
               $<TARGET_FILE:tlsph_mpi_tests> ${MPIEXEC_POSTFLAGS})
-    set_tests_properties(mpi_halo_${ranks}ranks PROPERTIES LABELS unit PROCESSORS 2 TIMEOUT 300
+    set_tests_properties(mpi_${ranks}ranks PROPERTIES LABELS unit PROCESSORS 2 TIMEOUT 300
       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_PROC_BIND=false;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
 endif()

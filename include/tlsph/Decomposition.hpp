@@ -53,20 +53,21 @@ std::vector<PartHalo> partHalos(std::vector<int> const& part, int parts, Neighbo
                                 std::vector<int> const& ghostSource);
 
 // One rank's rows in a many-rank run: the particles it owns (ascending global id), then its halo
-// (by owner rank, then global id), and what it exchanges with each neighbour rank (local rows,
-// in global-id order on both sides). Made from the partition and the reference list of all
-// particles: a rank sends particle j to rank q when j's row reaches a particle of q, which is
-// exactly when a row of q reaches j (the reference pairs are symmetric, mirror pairs included:
-// a reflection keeps distances).
+// layer by layer, each by owner rank, then global id, and what it exchanges with each neighbour
+// rank (local rows, in global-id order on both sides). Made from the partition and the reference
+// list of all particles. The first layer is every particle an owned row reaches; with 2 layers,
+// also every particle a first-layer row reaches (then the rank can keep the first layer's rows:
+// tlsph/SolverRanks.hpp). A rank sends particle j to rank q when j is in q's halo.
 struct RankLayout
 {
     std::vector<long> gid; // local row -> global id
     LocalIndex numOwned = 0;
+    LocalIndex numRows = 0; // owned + the first halo layer
     std::vector<int> neighbourRanks;
     std::vector<std::vector<LocalIndex>> send, receive; // per neighbour rank
 };
 RankLayout rankLayout(std::vector<int> const& part, int rank, NeighborList<Kokkos::HostSpace> const& list,
-                      std::vector<int> const& ghostSource);
+                      std::vector<int> const& ghostSource, int layers = 1);
 
 // A table of the parts (one line each up to `maxLines` parts, then the largest and smallest) and
 // a summary line: halo particles over owned ones, the largest halo, the imbalance of the weights.

@@ -69,6 +69,15 @@ struct SolverSettings
     bool timePhases = false;
 };
 
+// The mirror planes of a problem: its symmetry planes, and the axis x = 0 of an axisymmetric one.
+inline std::vector<SymmetryPlane> mirrorPlanes(SolverSettings const& s)
+{
+    std::vector<SymmetryPlane> planes = s.symmetryPlanes;
+    if (s.axisymmetric)
+        planes.push_back({0, 0.0});
+    return planes;
+}
+
 struct EnergyBalance
 {
     double kinetic = 0.0;

@@ -10,6 +10,7 @@
 #include <mpi.h>
 
 #include <cmath>
+#include <map>
 #include <random>
 
 namespace
@@ -110,15 +111,67 @@ TEST(MpiHalo, EveryHaloRowHoldsItsOwnersValue)
                         size, allSent);
     }
 }
-} // namespace
 
-int main(int argc, char** argv)
+// Two layers (what the solver's ranks hold, tlsph/SolverRanks.hpp): every pair of every row the
+// rank keeps (owned and first layer) reaches a particle the rank holds, every second-layer
+// particle is reached by a first-layer row, and one exchange of an int and a double field
+// together fills every halo row with its owner's values.
+TEST(MpiHalo, TwoLayersHoldEveryRowTheRankKeeps)
 {
-    MPI_Init(&argc, &argv);
-    Kokkos::initialize(argc, argv);
-    ::testing::InitGoogleTest(&argc, argv);
-    int const result = RUN_ALL_TESTS();
-    Kokkos::finalize();
-    MPI_Finalize();
-    return result;
+    int rank = 0, size = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    auto const l = lattice();
+    std::vector<double> weight(l.X.size(), 1.0);
+    auto const part = partitionParticles(l.X, weight, size, 3, PartitionMethod::CoordinateBisection);
+    auto const layout = rankLayout(part, rank, l.list, {}, 2);
+    std::map<long, LocalIndex> local;
+    for (std::size_t k = 0; k < layout.gid.size(); ++k)
+        local[layout.gid[k]] = LocalIndex(k);
+    auto const rows = l.list.rows();
+    long unreached = 0;
+    std::vector<int> reachedByFirst(layout.gid.size(), 0);
+    for (LocalIndex k = 0; k < layout.numRows; ++k)
+        for (PairIndex p = rows.begin(LocalIndex(layout.gid[std::size_t(k)]));
+             p < rows.end(LocalIndex(layout.gid[std::size_t(k)])); p += rows.stride())
+        {
+            auto const it = local.find(l.list.indices(p));
+            if (it == local.end())
+                ++unreached;
+            else if (k >= layout.numOwned)
+                reachedByFirst[std::size_t(it->second)] = 1;
+        }
+    EXPECT_EQ(unreached, 0) << "rank " << rank;
+    long idle = 0;
+    for (std::size_t k = std::size_t(layout.numRows); k < layout.gid.size(); ++k)
+        idle += reachedByFirst[k] == 0;
+    EXPECT_EQ(idle, 0) << "second-layer particles no first-layer row reaches";
+    EXPECT_GT(long(layout.gid.size()), long(layout.numRows)) << "a second layer";
+
+    std::vector<HaloNeighbour> neighbours;
+    for (std::size_t k = 0; k < layout.neighbourRanks.size(); ++k)
+        neighbours.push_back({layout.neighbourRanks[k], layout.send[k], layout.receive[k]});
+    HaloExchange<Memory> halo(MPI_COMM_WORLD, neighbours);
+    EXPECT_EQ(halo.rowsReceived(), layout.gid.size() - std::size_t(layout.numOwned));
+    Kokkos::View<int*, Memory> id("id", layout.gid.size());
+    Kokkos::View<double* [3], Memory> vec("vec", layout.gid.size());
+    for (std::size_t k = 0; k < layout.gid.size(); ++k)
+    {
+        bool const owned = k < std::size_t(layout.numOwned);
+        id(k) = owned ? int(layout.gid[k]) : -1;
+        for (int c = 0; c < 3; ++c)
+            vec(k, c) = owned ? value(layout.gid[k], c) : std::nan("");
+    }
+    halo.exchange(id, vec);
+    long wrong = 0;
+    for (std::size_t k = 0; k < layout.gid.size(); ++k)
+    {
+        wrong += id(k) != int(layout.gid[k]);
+        for (int c = 0; c < 3; ++c)
+            wrong += vec(k, c) != value(layout.gid[k], c);
+    }
+    EXPECT_EQ(wrong, 0) << "rank " << rank;
+    EXPECT_EQ(halo.exchanges(), 1);
+    EXPECT_EQ(halo.bytesSent(), double(halo.rowsSent()) * 4 * sizeof(double));
 }
+} // namespace

@@ -106,7 +106,7 @@ void Solver<MemorySpace>::setup()
                                     " has a body index without a body model");
 
     // Axisymmetric bodies: 2D, total Lagrangian, every particle off the axis, which is a mirror plane.
-    std::vector<SymmetryPlane> planes = settings_.symmetryPlanes;
+    std::vector<SymmetryPlane> const planes = mirrorPlanes(settings_);
     if (settings_.axisymmetric)
     {
         if (dim != 2)
@@ -114,7 +114,7 @@ void Solver<MemorySpace>::setup()
                                         std::to_string(dim));
         if (anyUpdatedLagrangian_)
             throw std::invalid_argument("tlsph::Solver: axisymmetric bodies need total Lagrangian bodies");
-        for (auto const& pl : planes)
+        for (auto const& pl : settings_.symmetryPlanes)
             if (pl.axis == 0)
                 throw std::invalid_argument("tlsph::Solver: a symmetry plane normal to x (r) in an axisymmetric "
                                             "problem: the axis r = 0 is the solver's own mirror plane");
@@ -134,7 +134,6 @@ void Solver<MemorySpace>::setup()
                                         std::to_string(Xh(0, 0)) +
                                         " m: an axisymmetric body needs every particle at r > 0");
         }
-        planes.push_back({0, 0.0});
     }
     // Mirror ghosts of the symmetry planes, appended after the owned particles.
     if (!planes.empty())

@@ -1,0 +1,127 @@
+#pragma once
+// One rank's particles for a many-rank run (MPI): its part of a partition of the reference
+// configuration (tlsph/Decomposition.hpp, recursive coordinate bisection by default), then the
+// two halo layers its solver needs (tlsph/SolverRanks.hpp), with every field copied from the set
+// of all particles, and the halo's description for the Solver's constructor:
+//
+//   auto part = distributeParticles(all, settings, MPI_COMM_WORLD);
+//   Solver<Memory> solver(part.particles, bodies, settings, part.halo);
+//
+// For now every rank is given the set of all particles (built from the case on every rank) and
+// makes the reference list of all of them on the host, to cut it; the solver then holds only its
+// part. Building only a rank's part of the lattice bodies is the next step (docs: perf/README.md).
+#ifdef TLSPH_HAVE_MPI
+#include <tlsph/Decomposition.hpp>
+#include <tlsph/MirrorGhosts.hpp>
+#include <tlsph/NeighborList.hpp>
+#include <tlsph/ParticleSet.hpp>
+#include <tlsph/Solver.hpp>
+#include <tlsph/SolverRanks.hpp>
+
+#include <Kokkos_Core.hpp>
+#include <mpi.h>
+
+#include <array>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace tlsph
+{
+template <class MemorySpace>
+struct RankParticles
+{
+    ParticleSet<MemorySpace> particles; // [owned | halo]
+    RankHalo halo;
+    RankLayout layout;       // local row -> global id, and the exchange lists
+    std::vector<int> part;   // the rank of every particle (global id order)
+};
+
+// `all`: every particle of the problem, owned (no ghosts), as the case builds them
+// (tlsph/ParticleBuilder.hpp): the partition and the layout number them by their index in it; `settings`: the problem's (its dimension and mirror planes).
+template <class MemorySpace, class AllMemory>
+RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all, SolverSettings const& settings,
+                                               MPI_Comm comm,
+                                               PartitionMethod method = PartitionMethod::CoordinateBisection)
+{
+    using Host = Kokkos::HostSpace;
+    using HostExec = Kokkos::DefaultHostExecutionSpace;
+    int rank = 0, size = 1;
+    MPI_Comm_rank(comm, &rank);
+    MPI_Comm_size(comm, &size);
+    if (all.numGhost != 0)
+        throw std::invalid_argument("tlsph::distributeParticles: the set of all particles has ghosts");
+    LocalIndex const n = all.numOwned;
+    int const dim = settings.dim;
+    // A host copy of every field.
+    ParticleSet<Host> global(all.dim, n);
+    ParticleSet<Host>::forEachField(
+        [](char const*, auto& to, auto const& from) { Kokkos::deep_copy(to, Kokkos::create_mirror_view_and_copy(Host(), from)); },
+        global, all);
+    // The reference list of all particles with their mirror particles, as the solver makes it.
+    double maxH = 0.0;
+    for (LocalIndex i = 0; i < n; ++i)
+        maxH = global.h(i) > maxH ? global.h(i) : maxH;
+    MirrorGhosts<Host> ghosts;
+    auto const planes = mirrorPlanes(settings);
+    ParticleSet<Host> withMirrors = planes.empty() ? global : addMirrorGhosts(global, planes, 2.0 * maxH, ghosts);
+    LocalIndex const total = withMirrors.numTotal();
+    Kokkos::View<double*, Host> radius("tlsph::distributeParticles::radius", total);
+    for (LocalIndex i = 0; i < total; ++i)
+        radius(i) = 2.0 * withMirrors.h(i);
+    SearchOptions so;
+    so.dim = dim;
+    so.includeSelf = true;
+    so.filter = BodyFilter::SameBody;
+    auto const list = hostCopy(buildNeighborList(HostExec(), withMirrors.X, radius, withMirrors.body, n, total, so));
+    std::vector<int> ghostSource(std::size_t(ghosts.numGhost));
+    for (int k = 0; k < ghosts.numGhost; ++k)
+        ghostSource[std::size_t(k)] = ghosts.source(k);
+
+    RankParticles<MemorySpace> out;
+    std::vector<std::array<double, 3>> X(static_cast<std::size_t>(n));
+    std::vector<double> weight(static_cast<std::size_t>(n));
+    auto const rows = list.rows();
+    for (LocalIndex i = 0; i < n; ++i)
+    {
+        for (int c = 0; c < 3; ++c)
+            X[std::size_t(i)][std::size_t(c)] = global.X(i, c);
+        weight[std::size_t(i)] = rows.count(i); // the work of its row
+    }
+    out.part = partitionParticles(X, weight, size, dim, method);
+    out.layout = rankLayout(out.part, rank, list, ghostSource, 2);
+    auto const& layout = out.layout;
+
+    // This rank's particles: [owned | halo], every field copied from its global row.
+    LocalIndex const local = LocalIndex(layout.gid.size());
+    out.particles = ParticleSet<MemorySpace>(all.dim, layout.numOwned, local - layout.numOwned);
+    ParticleSet<MemorySpace>::forEachField(
+        [&](char const*, auto& to, auto const& from)
+        {
+            auto m = Kokkos::create_mirror_view(to);
+            using View = std::decay_t<decltype(to)>;
+            for (LocalIndex k = 0; k < local; ++k)
+            {
+                LocalIndex const g = LocalIndex(layout.gid[std::size_t(k)]);
+                if constexpr (int(View::rank) == 1)
+                    m(k) = from(g);
+                else if constexpr (int(View::rank) == 2)
+                    for (std::size_t a = 0; a < to.extent(1); ++a)
+                        m(k, a) = from(g, a);
+                else
+                    for (std::size_t a = 0; a < to.extent(1); ++a)
+                        for (std::size_t b = 0; b < to.extent(2); ++b)
+                            m(k, a, b) = from(g, a, b);
+            }
+            Kokkos::deep_copy(to, m);
+        },
+        out.particles, global);
+    out.halo.rows = layout.numRows - layout.numOwned;
+    out.halo.particles = local - layout.numOwned;
+    out.halo.comm = comm;
+    for (std::size_t k = 0; k < layout.neighbourRanks.size(); ++k)
+        out.halo.neighbours.push_back({layout.neighbourRanks[k], layout.send[k], layout.receive[k]});
+    return out;
+}
+} // namespace tlsph
+#endif // TLSPH_HAVE_MPI
