@@ -5,9 +5,13 @@
 #include "CasePhysics.hpp"
 #include "Checkpoint.hpp"
 #include "OutputParticles.hpp"
+#include "RunRanks.hpp"
 #include "TimeSeriesFile.hpp"
 
 #include <tlsph/Decomposition.hpp>
+#ifdef TLSPH_HAVE_MPI
+#include <tlsph/RankParticles.hpp>
+#endif
 #include <tlsph/Solver.hpp>
 
 #include <Kokkos_Timer.hpp>
@@ -23,6 +27,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -125,30 +130,36 @@ std::string bytes(double b)
 // What the probes read, per particle.
 struct ProbeState
 {
-    std::vector<int> local; // local indices of the probe's particles
+    std::vector<int> local; // local indices of the probe's particles on this rank
+    long count = 0;         // the probe's particles on all ranks
 };
 
 class ProbeReader
 {
   public:
-    ProbeReader(DynamicsCase const& c, ParticleBuilder const& pb, CaseSolver const& solver)
-        : case_(c)
+    ProbeReader(DynamicsCase const& c, ParticleBuilder const& pb, CaseSolver const& solver, RunRanks const& ranks)
+        : case_(c), ranks_(ranks)
     {
         auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), std::as_const(solver).particles().gid);
-        // Owned particles only: mirror particles carry their source's global id.
+        // Owned particles only: mirror and halo particles carry their source's global id. On many
+        // ranks a probe's particles are spread over them: each rank reads its own.
         int const n = std::as_const(solver).particles().numOwned;
-        std::vector<int> localOf(n);
+        std::vector<int> localOf(pb.size(), -1);
         for (int k = 0; k < n; ++k)
-            localOf[gid(k)] = k;
+            localOf[std::size_t(gid(k))] = k;
         for (auto const& p : c.probes)
         {
             ProbeState s;
-            for (long g : probeParticles(p, pb))
-                s.local.push_back(localOf[g]);
+            auto const members = probeParticles(p, pb);
+            for (long g : members)
+                if (localOf[std::size_t(g)] >= 0)
+                    s.local.push_back(localOf[std::size_t(g)]);
+            s.count = long(members.size());
             probes_.push_back(s);
         }
     }
 
+    // Every probe's value (the mean over its particles); on many ranks a collective call.
     std::vector<double> read(CaseSolver const& solver) const
     {
         std::vector<double> out;
@@ -171,8 +182,11 @@ class ProbeReader
             double sum = 0.0;
             for (int i : probes_[k].local)
                 sum += quantity(q, i, v, u, a, x, s, rho, e, ep, T, D);
-            out.push_back(sum / double(probes_[k].local.size()));
+            out.push_back(sum);
         }
+        ranks_.sum(out);
+        for (std::size_t k = 0; k < out.size(); ++k)
+            out[k] /= double(probes_[k].count);
         return out;
     }
 
@@ -214,6 +228,7 @@ class ProbeReader
     }
 
     DynamicsCase const& case_;
+    RunRanks const& ranks_;
     std::vector<ProbeState> probes_;
 };
 
@@ -305,13 +320,13 @@ double pWaveSpeed(BodyModel const& b)
 // A step that no run can use, before the first step: zero, not finite, below the case's
 // dt_floor, or so small that end_time needs more than 1e12 steps (a density of 1e-300 gave
 // dt = 0 and a run that never advanced).
-void checkInitialTimeStep(DynamicsCase const& c, CaseSolver const& solver)
+void checkInitialTimeStep(DynamicsCase const& c, CaseSolver const& solver, RunRanks const& ranks = RunRanks())
 {
     double const dt = solver.stableTimeStep();
     double const maxSteps = 1e12;
     if (dt > 0.0 && std::isfinite(dt) && dt >= c.dtFloor && c.endTime / dt <= maxSteps)
         return;
-    int const i = solver.timeStepParticle();
+    int const i = solver.timeStepParticle(); // on many ranks: on the rank that owns it, else -1
     std::string who = "the contact springs";
     std::string where = c.file;
     if (i >= 0 && i < std::as_const(solver).particles().numOwned)
@@ -326,9 +341,12 @@ void checkInitialTimeStep(DynamicsCase const& c, CaseSolver const& solver)
     }
     std::string expected = c.dtFloor > 0.0 ? fmt::format("a step of at least time.dt_floor = {:.4g} s", c.dtFloor)
                                            : "a positive time step";
-    throw CaseError(fmt::format("{}: the time step at t = 0 is {:.4g} s, set by {}; expected {} "
-                                "that reaches end_time = {:.4g} s in at most {:.0e} steps",
-                                where, dt, who, expected, c.endTime, maxSteps));
+    std::string const message = fmt::format("{}: the time step at t = 0 is {:.4g} s, set by {}; expected {} "
+                                            "that reaches end_time = {:.4g} s in at most {:.0e} steps",
+                                            where, dt, who, expected, c.endTime, maxSteps);
+    // Every rank throws; the message of the rank that holds the particle.
+    std::string const located = ranks.firstError(i >= 0 ? message : "");
+    throw CaseError(located.empty() ? message : located);
 }
 
 // A checkpoint must hold the particles this case builds: same ids, bodies, reference positions,
@@ -404,7 +422,7 @@ class SignalGuard
 class NewFolderGuard
 {
   public:
-    explicit NewFolderGuard(std::string dir) : dir_(std::move(dir)), created_(!fs::exists(dir_)) {}
+    explicit NewFolderGuard(std::string dir) : dir_(std::move(dir)), created_(!dir_.empty() && !fs::exists(dir_)) {}
     ~NewFolderGuard()
     {
         if (created_ && !keep_)
@@ -431,7 +449,10 @@ void say(std::ostream& log, std::string const& line)
 
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 {
-    std::ostream& log = options.log ? *options.log : std::cout;
+    // Under mpirun every rank runs this: rank 0 writes the files and the lines (RunRanks).
+    RunRanks const ranks(options.alone);
+    std::ostream silent(nullptr);
+    std::ostream& log = !ranks.root() ? silent : options.log ? *options.log : std::cout;
     SignalGuard signals; // from the start: a signal during the setup stops after the first step
     auto const c = parseDynamicsCase(root);
     auto const pb = buildParticles(c, memoryLimit(options.maxMemory));
@@ -463,16 +484,28 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         checkOutputDirectory(dir, options.overwrite);
 
     // Everything that can refuse the case happens before the output folder is touched.
-    CaseSolver solver(pb.build<DeviceMemory>(), bodyModels(c), solverSettings(c));
+    auto makeSolver = [&]()
+    {
+#ifdef TLSPH_HAVE_MPI
+        if (ranks.many()) // each rank its part of the particles and its halo (tlsph/RankParticles.hpp)
+        {
+            auto const part = distributeParticles<DeviceMemory>(pb.build<Kokkos::HostSpace>(), solverSettings(c),
+                                                                ranks.comm());
+            return CaseSolver(part.particles, bodyModels(c), solverSettings(c), part.halo);
+        }
+#endif
+        return CaseSolver(pb.build<DeviceMemory>(), bodyModels(c), solverSettings(c));
+    };
+    CaseSolver solver = makeSolver();
     solver.setPhaseTiming(options.phaseTimers);
-    ProbeReader probes(c, pb, solver);
-    long const n = std::as_const(solver).particles().numOwned;
+    ProbeReader probes(c, pb, solver, ranks);
+    long const n = ranks.sum(long(std::as_const(solver).particles().numOwned));
     std::string const physics = casePhysics(root, c);
 
     double e0 = solver.energy().total();
     double maxError = 0.0;
     if (restartFile.empty())
-        checkInitialTimeStep(c, solver);
+        checkInitialTimeStep(c, solver, ranks);
     else
     {
         auto const ck = readCheckpoint(restartFile);
@@ -492,8 +525,28 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                 "change only {}; run the changed case from the start (without --restart)",
                 restartFile, c.file, list, may));
         }
-        checkSameReference(hostCopyInGidOrder(std::as_const(solver).particles()), ck.particles, restartFile);
-        restoreFromGidOrder(ck.particles, solver.particles());
+        {
+            // Compared on rank 0, with every rank's particles gathered there.
+            auto const built = ranks.gather(ownedOnHost(std::as_const(solver).particles()));
+            std::string refused;
+            if (ranks.root())
+                try
+                {
+                    checkSameReference(built, ck.particles, restartFile);
+                }
+                catch (std::exception const& e)
+                {
+                    refused = e.what();
+                }
+            refused = ranks.firstError(refused);
+            if (!refused.empty())
+                throw std::runtime_error(refused);
+        }
+        // Every rank its own rows and its halo's (many ranks: from the file of all particles).
+        restoreFromGidOrder(ck.particles, solver.particles(),
+                            ranks.many() ? std::as_const(solver).particles().numOwned +
+                                               solver.ranks().halo().particles
+                                         : -1);
         solver.restoreCounters(ck.counters);
         try
         {
@@ -509,8 +562,9 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                              ck.counters.step, ck.counters.time));
     }
 
-    NewFolderGuard folderGuard(dir);
-    if (continueInPlace)
+    // Rank 0 makes, prepares and keeps the folder (the other ranks' guards hold no folder).
+    NewFolderGuard folderGuard(ranks.root() ? dir : std::string());
+    if (ranks.root() && continueInPlace)
     {
         // Checkpoints after the restart step belong to the abandoned continuation: the rerun
         // writes them again (and the rotation must not keep them instead of the new ones).
@@ -525,7 +579,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
             }
         }
     }
-    else
+    else if (ranks.root())
         for (auto const& f : prepareOutputDirectory(dir, options.overwrite))
             say(log, fmt::format("note: '{}' in the output folder was not written by tlsph and "
                                  "stays\n",
@@ -534,12 +588,15 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     ParticleOutput frames(dir, c.output.fields);
     std::string const header = csvHeader(c);
     std::string const tsPath = (fs::path(dir) / timeseriesFile).string();
-    if (continueInPlace)
+    std::optional<TimeSeriesFile> ts; // rank 0's
+    if (ranks.root() && continueInPlace)
         frames.adoptExisting(solver.stepCount());
-    TimeSeriesFile ts = continueInPlace ? TimeSeriesFile::resume(tsPath, header, solver.stepCount())
-                                        : TimeSeriesFile::create(tsPath, header);
+    if (ranks.root())
+        ts.emplace(continueInPlace ? TimeSeriesFile::resume(tsPath, header, solver.stepCount())
+                                   : TimeSeriesFile::create(tsPath, header));
 
     // Probe metadata for the plots.
+    if (ranks.root())
     {
         nlohmann::json pj = nlohmann::json::array();
         for (std::size_t k = 0; k < c.probes.size(); ++k)
@@ -585,26 +642,40 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
             row += fmt::format(",{:.12g}", m.angular[d]);
         for (double v : probes.read(solver))
             row += fmt::format(",{:.12g}", v);
-        ts.append(row);
+        if (ts)
+            ts->append(row);
         return err;
     };
+    auto flushTimeSeries = [&]()
+    {
+        if (ts)
+            ts->flush();
+    };
+    // The particles of every rank, on rank 0 in global-id order (a collective call).
+    auto gatheredParticles = [&]() { return ranks.gather(ownedOnHost(std::as_const(solver).particles())); };
     std::string lastCheckpoint;
     auto writeCheckpointNow = [&]()
     {
-        ts.flush();
+        flushTimeSeries();
         Checkpoint ck;
-        ck.particles = hostCopyInGidOrder(std::as_const(solver).particles());
+        ck.particles = gatheredParticles();
         ck.counters = solver.counters();
-        ck.solver = solver.state();
+        ck.solver = ranks.gather(solver.state());
         ck.extras = {{"initial_energy", e0}, {"max_energy_error", maxError}};
         ck.caseFile = fs::absolute(c.file).string();
         ck.physics = physics;
         lastCheckpoint = (fs::path(dir) / checkpointName(solver.stepCount())).string();
+        if (!ranks.root())
+            return;
         writeCheckpoint(lastCheckpoint, ck);
         pruneCheckpoints(dir, c.checkpoint.keep);
     };
     auto writeFrame = [&]()
-    { frames.write(hostCopyInGidOrder(std::as_const(solver).particles()), solver.stepCount(), solver.time()); };
+    {
+        auto const all = gatheredParticles();
+        if (ranks.root())
+            frames.write(all, solver.stepCount(), solver.time());
+    };
 
     auto index = [](double t, double interval)
     { return interval > 0.0 ? long(std::floor(t / interval)) : 0L; };
@@ -618,13 +689,13 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         writeFrame();
         lastFrameStep = 0;
     }
-    ts.flush();
+    flushTimeSeries();
     folderGuard.keep();
 
     say(log, fmt::format("{}: {} bod{}, {} particles, {}D; output in {}\n", c.file, c.bodies.size(),
                          c.bodies.size() == 1 ? "y" : "ies", n, c.dim, dir));
 
-    bool const terminal = options.progress && isatty(fileno(stdout)) && options.log == nullptr;
+    bool const terminal = ranks.root() && options.progress && isatty(fileno(stdout)) && options.log == nullptr;
     Kokkos::Timer wall;
     double lastPrint = -1e9;
     long lastPrintedStep = -1;
@@ -634,7 +705,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     double lastErr = 0.0;
     auto progress = [&](bool force)
     {
-        if (!options.progress)
+        if (!options.progress || !ranks.root())
             return;
         double const el = wall.seconds();
         double const frac = std::min(1.0, solver.time() / c.endTime);
@@ -670,7 +741,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         if (options.abortAfterSteps >= 0 &&
             solver.stepCount() - stepStart >= options.abortAfterSteps)
         {
-            ts.flush();
+            flushTimeSeries();
             summary.status = "aborted";
             summary.steps = solver.stepCount();
             summary.outputDirectory = dir;
@@ -698,9 +769,10 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                 what = st.describe();
             }
             summary.message = fmt::format(
-                "run went unstable at step {} (t = {:.6g} s): {}, particle {} (global id {}) "
+                "run went unstable at step {} (t = {:.6g} s): {}, particle {} (global id {}{}) "
                 "of body {} '{}'; the last good output is step {}",
-                st.step, st.time, what, st.particle, st.gid, st.body, bodyName, lastFrameStep);
+                st.step, st.time, what, st.particle, st.gid, st.rank >= 0 ? fmt::format(", rank {}", st.rank) : "",
+                st.body, bodyName, lastFrameStep);
             summary.exitCode = 2;
             break;
         }
@@ -721,9 +793,10 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         if (c.checkpoint.interval > 0 && step % c.checkpoint.interval == 0)
             writeCheckpointNow();
         progress(false);
-        if (signals.received() != 0)
+        // mpirun forwards a signal to every rank, not at the same instant: they agree on it.
+        int const sig = ranks.many() ? ranks.max(signals.received()) : signals.received();
+        if (sig != 0)
         {
-            int const sig = signals.received();
             summary.status = "interrupted";
             summary.exitCode = 128 + sig;
             summary.message = fmt::format("interrupted by {} at step {} (t = {:.6g} s)",
@@ -746,7 +819,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
             summary.message += fmt::format("; wrote {}; resume with: tlsph run {} --restart {}",
                                            lastCheckpoint, c.file, dir);
     }
-    ts.flush();
+    flushTimeSeries();
     progress(true);
     if (terminal)
         std::cout << "\n";
@@ -758,9 +831,12 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     summary.finalTime = solver.time();
     summary.wallTime = elapsed;
     summary.particleStepsPerSecond = elapsed > 0 ? double(n) * summary.stepsThisRun / elapsed : 0.0;
-    summary.energyError = energyError(solver.energy(), e0);
+    auto const finalEnergy = solver.energy(); // a collective call
+    summary.energyError = energyError(finalEnergy, e0);
     summary.maxEnergyError = std::max(maxError, summary.energyError);
     summary.outputDirectory = dir;
+    if (!ranks.root())
+        return summary;
 
     nlohmann::json j;
     j["case"] = fs::absolute(c.file).string();
@@ -786,12 +862,13 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         "|E - E0| / max(|E0|, kinetic + internal, |external work|), E = kinetic + "
         "internal + hourglass + contact + friction + fracture - external";
     {
-        auto const e = solver.energy(); // the final terms of the balance [J]
+        auto const& e = finalEnergy; // the final terms of the balance [J]
         j["energy"] = {{"kinetic", e.kinetic},     {"internal", e.internal}, {"hourglass", e.hourglass},
                        {"contact", e.contact},     {"friction", e.friction}, {"fracture", e.fracture},
                        {"external", e.external}};
     }
     j["threads"] = Kokkos::DefaultExecutionSpace().concurrency();
+    j["ranks"] = ranks.size();
     j["execution_space"] = Kokkos::DefaultExecutionSpace::name();
     j["output_frames"] = frames.frames().size();
     if (c.contact.present)

@@ -21,6 +21,9 @@ struct RunOptions
     bool progress = true;        // progress line / periodic log lines
     long abortAfterSteps =
         -1; // tests: stop dead after this many steps of this run (a simulated kill)
+    // Under mpirun, every rank takes its part of the particles (rank 0 writes the files); with
+    // `alone` this process runs the whole case by itself (tests compare the two).
+    bool alone = false;
 };
 
 struct RunSummary

@@ -79,22 +79,33 @@ HostParticles hostCopyInGidOrder(ParticleSet<MemorySpace> const& p)
     return h;
 }
 
-// Writes rows in global-id order back into a particle set (matched by its own global ids).
+// Writes rows in global-id order back into a particle set (matched by its own global ids): its
+// owned rows (rows < 0), or its first `rows` rows, halo included, from a set of all particles of
+// a many-rank run (tlsph/RankParticles.hpp).
 template <class MemorySpace>
-void restoreFromGidOrder(HostParticles const& h, ParticleSet<MemorySpace>& p)
+void restoreFromGidOrder(HostParticles const& h, ParticleSet<MemorySpace>& p, LocalIndex rows = -1)
 {
-    std::size_t const n = std::size_t(p.numOwned);
-    if (h.numOwned != p.numOwned || h.dim != p.dim)
-        throw std::runtime_error("the saved state holds " + std::to_string(h.numOwned) +
-                                 " particles in " + std::to_string(h.dim) + "D, the case builds " +
-                                 std::to_string(p.numOwned) + " in " + std::to_string(p.dim) + "D");
+    std::size_t const n = std::size_t(rows < 0 ? p.numOwned : rows);
     auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
-    Impl::checkGids(gid, n);
+    if (rows < 0)
+    {
+        if (h.numOwned != p.numOwned || h.dim != p.dim)
+            throw std::runtime_error("the saved state holds " + std::to_string(h.numOwned) + " particles in " +
+                                     std::to_string(h.dim) + "D, the case builds " + std::to_string(p.numOwned) +
+                                     " in " + std::to_string(p.dim) + "D");
+        Impl::checkGids(gid, n);
+    }
+    else
+        for (std::size_t k = 0; k < n; ++k)
+            if (gid(k) < 0 || gid(k) >= h.numOwned || h.dim != p.dim)
+                throw std::runtime_error("the saved state holds " + std::to_string(h.numOwned) + " particles in " +
+                                         std::to_string(h.dim) + "D, not particle " + std::to_string(gid(k)) +
+                                         " of this " + std::to_string(p.dim) + "D case");
     auto src = h;
     forEachParticleFieldPair(p, src,
                              [&](char const*, auto& view, auto& saved)
                              {
-                                 // A copy, so that rows past the owned ones (the mirror
+                                 // A copy, so that rows past the restored ones (the mirror
                                  // particles of symmetry planes) keep their contents.
                                  auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
                                  for (std::size_t k = 0; k < n; ++k)

@@ -76,7 +76,8 @@ endif()
 # Open MPI refuses root without OMPI_ALLOW_RUN_AS_ROOT (CI containers run as root).
 if(TLSPH_HAVE_MPI)
   add_executable(tlsph_mpi_tests ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_main.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_halo.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_solver.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_halo.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_solver.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_run.cpp)
   target_include_directories(tlsph_mpi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_link_libraries(tlsph_mpi_tests PRIVATE tlsph GTest::gtest)
   target_compile_options(tlsph_mpi_tests PRIVATE ${TLSPH_WARNINGS})

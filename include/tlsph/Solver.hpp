@@ -262,7 +262,7 @@ class Solver
     // Many ranks: the halo's rows of what the next kernel reads, after the drift (motion) and
     // after the stress update (stress state, with the failures of halo particles flagged).
     void exchangeMotion();
-    void exchangeStressState();
+    void exchangeStressState(bool flagFailures = true);
     // The step's global reduction; a report made on the rank that found it, on every rank.
     StepReduction reduceStep(Kokkos::MinLoc<double, int>::value_type const& limit, bool problem) const;
     StepStatus shareStatus(StepStatus status, int from) const;

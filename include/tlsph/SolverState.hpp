@@ -26,6 +26,9 @@ struct SolverState
         int components = 1;
         std::vector<double> values; // numOwned x components, rows in global-id order
     };
+    // The global ids of the rows, ascending: on one rank 0 .. n - 1; from state() on many ranks,
+    // the rank's own (the runner merges them into one state in global-id order).
+    std::vector<long> gid;
     std::vector<Field> fields;
     std::vector<long> rowLength;        // reference pairs of each particle (global-id order)
     std::vector<std::uint8_t> pairMask; // 1 intact, 0 broken: the rows' masks in global-id order

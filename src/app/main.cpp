@@ -3,6 +3,7 @@
 //             [--max-memory BYTES] [--no-plot] [--phase-timers]
 //   tlsph check CASE [--threads N] [--max-memory BYTES] [--write-particles DIR] [--ranks N]
 //   tlsph --version
+//   mpirun -np N tlsph run CASE ...   (many ranks: rank 0 writes the files and the lines)
 // Exit codes: 0 success, 1 bad input or I/O error (one line on stderr), 2 the run went unstable.
 #include "../CaseReader.hpp"
 #include "../CaseRun.hpp"
@@ -15,9 +16,15 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <thread>
+
+#ifdef TLSPH_HAVE_MPI
+#include <mpi.h>
+#endif
 
 #if defined(KOKKOS_ENABLE_OPENMP)
 #include <omp.h>
@@ -41,6 +48,66 @@ void describeThreadBinding()
 #endif
 }
 
+// MPI for the whole command (a plain start is one rank). An error on some ranks only (most are
+// seen by every rank at once: a bad case file) must not leave the others waiting: the ranks that
+// fail meet in a barrier of their own communicator; if every rank arrives, rank 0 prints the
+// message and all exit with 1; if not within a few seconds, the failing rank prints it with its
+// rank and aborts the job.
+struct MpiSession
+{
+    MpiSession(int& argc, char**& argv)
+    {
+#ifdef TLSPH_HAVE_MPI
+        MPI_Init(&argc, &argv);
+        MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+        MPI_Comm_size(MPI_COMM_WORLD, &size);
+        MPI_Comm_dup(MPI_COMM_WORLD, &errors);
+#else
+        (void)argc;
+        (void)argv;
+#endif
+    }
+    ~MpiSession()
+    {
+#ifdef TLSPH_HAVE_MPI
+        MPI_Comm_free(&errors);
+        MPI_Finalize();
+#endif
+    }
+    bool root() const { return rank == 0; }
+    // Prints `line` once and returns 1 (or aborts the job, see above).
+    int fail(std::string const& line) const
+    {
+#ifdef TLSPH_HAVE_MPI
+        if (size > 1)
+        {
+            MPI_Request everyone;
+            MPI_Ibarrier(errors, &everyone);
+            int done = 0;
+            for (int k = 0; k < 500 && !done; ++k)
+            {
+                MPI_Test(&everyone, &done, MPI_STATUS_IGNORE);
+                if (!done)
+                    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+            }
+            if (!done)
+            {
+                std::cerr << line << " (rank " << rank << " of " << size << ")\n" << std::flush;
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            }
+        }
+#endif
+        if (root())
+            std::cerr << line << "\n";
+        return 1;
+    }
+    int rank = 0;
+    int size = 1;
+#ifdef TLSPH_HAVE_MPI
+    MPI_Comm errors = MPI_COMM_NULL;
+#endif
+};
+
 struct KokkosSession
 {
     explicit KokkosSession(int threads)
@@ -51,7 +118,7 @@ struct KokkosSession
     ~KokkosSession() { Kokkos::finalize(); }
 };
 
-int runCase(std::string const& caseFile, tlsph::RunOptions const& options, int threads,
+int runCase(MpiSession const& mpi, std::string const& caseFile, tlsph::RunOptions const& options, int threads,
             bool checkOnly, int ranks = 1)
 {
     auto const root = tlsph::CaseNode::load(caseFile);
@@ -80,7 +147,7 @@ int runCase(std::string const& caseFile, tlsph::RunOptions const& options, int t
         return 0;
     }
     auto const summary = tlsph::runDynamicsCase(root, options);
-    if (summary.exitCode != 0)
+    if (summary.exitCode != 0 && mpi.root())
         std::cerr << "tlsph: error: " << summary.message << "\n";
     return summary.exitCode;
 }
@@ -88,6 +155,7 @@ int runCase(std::string const& caseFile, tlsph::RunOptions const& options, int t
 
 int main(int argc, char* argv[])
 {
+    MpiSession const mpi(argc, argv);
     CLI::App app{"tlsph: Total Lagrangian SPH for impact and fracture of solids.\n"
                  "Exit codes: 0 success, 1 bad input or I/O error, 2 the run went unstable."};
     app.require_subcommand(0, 1);
@@ -160,8 +228,7 @@ int main(int argc, char* argv[])
         if (e.get_exit_code() == 0) // --help
             return app.exit(e);
         // Bad arguments are bad input: exit code 1 and one line, as for a bad case file.
-        std::cerr << "tlsph: error: " << e.what() << " (see tlsph --help)\n";
-        return 1;
+        return mpi.fail(std::string("tlsph: error: ") + e.what() + " (see tlsph --help)");
     }
     try
     {
@@ -183,15 +250,14 @@ int main(int argc, char* argv[])
             return 0;
         }
         if (run->parsed())
-            return runCase(caseFile, options, threads, false);
+            return runCase(mpi, caseFile, options, threads, false);
         if (check->parsed())
-            return runCase(caseFile, options, threads, true, ranks);
+            return runCase(mpi, caseFile, options, threads, true, ranks);
         std::cout << app.help();
         return 0;
     }
     catch (std::exception const& e)
     {
-        std::cerr << "tlsph: error: " << e.what() << "\n";
-        return 1;
+        return mpi.fail(std::string("tlsph: error: ") + e.what());
     }
 }

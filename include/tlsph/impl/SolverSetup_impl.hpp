@@ -225,17 +225,21 @@ void Solver<MemorySpace>::setup()
     }
 
     auto const [count, first] = countSingular(space, grad_);
-    if (count > 0)
+    long const singular = ranks_.sum(long(count)); // every rank stops, or none
+    if (singular > 0)
     {
-        auto bh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.body);
-        auto Xh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.X);
-        throw std::runtime_error(
-            "tlsph::Solver: the correction matrix of " + std::to_string(count) +
-            " particle(s) is singular (too few or coplanar neighbours), first: particle " +
-            std::to_string(first) + " of body " + std::to_string(bh(first)) + " at X = (" +
-            std::to_string(Xh(first, 0)) + ", " + std::to_string(Xh(first, 1)) + ", " +
-            std::to_string(Xh(first, 2)) + ")" +
-            "; use more particles across the body or a larger smoothing length");
+        std::string where = "on another rank";
+        if (count > 0)
+        {
+            auto bh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.body);
+            auto Xh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.X);
+            where = "particle " + std::to_string(first) + " of body " + std::to_string(bh(first)) + " at X = (" +
+                    std::to_string(Xh(first, 0)) + ", " + std::to_string(Xh(first, 1)) + ", " +
+                    std::to_string(Xh(first, 2)) + ")";
+        }
+        throw std::runtime_error("tlsph::Solver: the correction matrix of " + std::to_string(singular) +
+                                 " particle(s) is singular (too few or coplanar neighbours), first: " + where +
+                                 "; use more particles across the body or a larger smoothing length");
     }
     contact_ = Contact<MemorySpace>(p_, bodiesHost_, settings_.contact, dim); // contact between bodies
     if (settings_.axisymmetric && (contact_.active() || settings_.bodyForce[0] != 0.0))

@@ -3,6 +3,8 @@
 // for checkpoints, gathered on the host in global-id order.
 #include <tlsph/Solver.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -21,32 +23,32 @@ constexpr int componentsOf(View const& v)
         return int(v.extent(1));
 }
 
-// The first n rows of a rank-1 or rank-2 view, on the host, rows in global-id order.
-template <class View, class GidHost>
-SolverState::Field gatherInGidOrder(std::string const& name, View const& v, GidHost const& gid,
-                                    std::size_t n)
+// The rows `order` of a rank-1 or rank-2 view, on the host, in that order.
+template <class View>
+SolverState::Field gatherInGidOrder(std::string const& name, View const& v, std::vector<LocalIndex> const& order)
 {
     auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
     SolverState::Field f;
     f.name = name;
     f.components = componentsOf(v);
-    f.values.resize(n * std::size_t(f.components));
-    for (std::size_t k = 0; k < n; ++k)
+    f.values.resize(order.size() * std::size_t(f.components));
+    for (std::size_t r = 0; r < order.size(); ++r)
     {
-        std::size_t const row = std::size_t(gid(k)) * std::size_t(f.components);
+        std::size_t const row = r * std::size_t(f.components);
         if constexpr (int(View::rank) == 1)
-            f.values[row] = m(k);
+            f.values[row] = m(order[r]);
         else
             for (int c = 0; c < f.components; ++c)
-                f.values[row + std::size_t(c)] = m(k, c);
+                f.values[row + std::size_t(c)] = m(order[r], c);
     }
     return f;
 }
 
-// The inverse: fills the first n rows of v from f (rows past n keep their contents).
+// The inverse: fills the first `rows` rows of v from f, which holds n rows in global-id order
+// (rows past `rows` keep their contents).
 template <class View, class GidHost>
-void scatterFromGidOrder(SolverState::Field const& f, View const& v, GidHost const& gid,
-                         std::size_t n)
+void scatterFromGidOrder(SolverState::Field const& f, View const& v, GidHost const& gid, std::size_t n,
+                         std::size_t rows)
 {
     int const comps = componentsOf(v);
     if (f.components != comps || f.values.size() != n * std::size_t(comps))
@@ -55,7 +57,7 @@ void scatterFromGidOrder(SolverState::Field const& f, View const& v, GidHost con
                                  std::to_string(f.components) + ", this case needs " +
                                  std::to_string(n) + " rows of " + std::to_string(comps));
     auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-    for (std::size_t k = 0; k < n; ++k)
+    for (std::size_t k = 0; k < rows; ++k)
     {
         std::size_t const row = std::size_t(gid(k)) * std::size_t(comps);
         if constexpr (int(View::rank) == 1)
@@ -73,23 +75,31 @@ SolverState Solver<MemorySpace>::state() const
 {
     std::size_t const n = std::size_t(p_.numOwned);
     auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
+    // The owned rows by ascending global id: on one rank 0 .. n - 1 (a checkpoint's order); on
+    // many ranks this rank's share, which the runner merges with the others'.
+    std::vector<LocalIndex> order(n);
+    for (std::size_t k = 0; k < n; ++k)
+        order[k] = LocalIndex(k);
+    std::sort(order.begin(), order.end(), [&](LocalIndex a, LocalIndex b) { return gid(a) < gid(b); });
     SolverState s;
-    s.fields.push_back(Impl::gatherInGidOrder("hourglass_force", hourglassForce_, gid, n));
-    s.fields.push_back(Impl::gatherInGidOrder("hourglass_work", hourglassWork_, gid, n));
-    s.fields.push_back(Impl::gatherInGidOrder("external_work", externalWork_, gid, n));
+    for (LocalIndex k : order)
+        s.gid.push_back(long(gid(k)));
+    s.fields.push_back(Impl::gatherInGidOrder("hourglass_force", hourglassForce_, order));
+    s.fields.push_back(Impl::gatherInGidOrder("hourglass_work", hourglassWork_, order));
+    s.fields.push_back(Impl::gatherInGidOrder("external_work", externalWork_, order));
     if (contact_.active())
     {
-        s.fields.push_back(Impl::gatherInGidOrder("contact_force", contact_.forces(), gid, n));
-        s.fields.push_back(Impl::gatherInGidOrder("contact_potential", contact_.potentials(), gid, n));
-        s.fields.push_back(Impl::gatherInGidOrder("contact_spring_sum", contact_.springSums(), gid, n));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_force", contact_.forces(), order));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_potential", contact_.potentials(), order));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_spring_sum", contact_.springSums(), order));
         s.fields.push_back(
-            Impl::gatherInGidOrder("contact_search_position", contact_.searchPositions(), gid, n));
-        s.fields.push_back(Impl::gatherInGidOrder("contact_friction_work", contact_.frictionWorks(), gid, n));
+            Impl::gatherInGidOrder("contact_search_position", contact_.searchPositions(), order));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_friction_work", contact_.frictionWorks(), order));
         s.contactSearched = contact_.searched();
         s.frictionWork = contact_.frictionWork();
     }
     if (anyCohesive_)
-        s.fields.push_back(Impl::gatherInGidOrder("fracture_work", fractureWork_, gid, n));
+        s.fields.push_back(Impl::gatherInGidOrder("fracture_work", fractureWork_, order));
     s.brokenPairs = brokenPairs();
     if (!anyUpdatedLagrangian_) // UL lists are searched again every step: no mask to keep
     {
@@ -99,19 +109,19 @@ SolverState Solver<MemorySpace>::state() const
         auto const indices = list.indices;
         auto phi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pairIntegrity_);
         s.rowLength.assign(n, 0);
-        for (std::size_t k = 0; k < n; ++k)
-            s.rowLength[std::size_t(gid(k))] = rows.count(LocalIndex(k));
+        for (std::size_t r = 0; r < n; ++r)
+            s.rowLength[r] = rows.count(order[r]);
         std::vector<long> start(n + 1, 0);
-        for (std::size_t g = 0; g < n; ++g)
-            start[g + 1] = start[g] + s.rowLength[g];
+        for (std::size_t r = 0; r < n; ++r)
+            start[r + 1] = start[r] + s.rowLength[r];
         s.pairMask.assign(std::size_t(start[n]), 1);
         if (anyCohesive_)
             s.pairIntegrity.assign(std::size_t(start[n]), 1.0);
-        for (std::size_t k = 0; k < n; ++k)
+        for (std::size_t r = 0; r < n; ++r)
         {
-            long const to = start[std::size_t(gid(k))];
-            long slot = to;
-            for (PairIndex p = rows.begin(LocalIndex(k)); p < rows.end(LocalIndex(k)); p += rows.stride(), ++slot)
+            LocalIndex const k = order[r];
+            long slot = start[r];
+            for (PairIndex p = rows.begin(k); p < rows.end(k); p += rows.stride(), ++slot)
             {
                 s.pairMask[std::size_t(slot)] = std::uint8_t(indices(p) >= 0);
                 if (anyCohesive_)
@@ -125,7 +135,10 @@ SolverState Solver<MemorySpace>::state() const
 template <class MemorySpace>
 void Solver<MemorySpace>::restoreState(SolverState const& s)
 {
-    std::size_t const n = std::size_t(p_.numOwned);
+    // The saved state holds every particle in global-id order; this rank's rows pick theirs by
+    // global id (on many ranks: the owned rows, and the halo's first-layer rows their masks).
+    std::size_t const owned = std::size_t(p_.numOwned);
+    std::size_t const n = std::size_t(ranks_.sum(long(owned)));
     auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
     std::vector<std::string> expected = {"hourglass_force", "hourglass_work", "external_work"};
     if (contact_.active())
@@ -150,17 +163,21 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                                      (f.name.rfind("contact", 0) == 0
                                           ? " (it was written by a run with contact)"
                                           : ""));
-    Impl::scatterFromGidOrder(field("hourglass_force"), hourglassForce_, gid, n);
-    Impl::scatterFromGidOrder(field("hourglass_work"), hourglassWork_, gid, n);
-    Impl::scatterFromGidOrder(field("external_work"), externalWork_, gid, n);
+    Impl::scatterFromGidOrder(field("hourglass_force"), hourglassForce_, gid, n, owned);
+    Impl::scatterFromGidOrder(field("hourglass_work"), hourglassWork_, gid, n, owned);
+    Impl::scatterFromGidOrder(field("external_work"), externalWork_, gid, n, owned);
     if (anyCohesive_)
-        Impl::scatterFromGidOrder(field("fracture_work"), fractureWork_, gid, n);
+        Impl::scatterFromGidOrder(field("fracture_work"), fractureWork_, gid, n, owned);
     if (countersRestored_)
     {
         // The counters' works are the sums of these accumulators: a mismatch is a damaged file.
+        // Equal to rounding, not to the bit: a run on another number of ranks summed them in
+        // another order (the file's checksums catch damage).
         SolverCounters const c = counters();
-        if (std::memcmp(&c.hourglassWork, &restoredCounters_.hourglassWork, sizeof(double)) != 0 ||
-            std::memcmp(&c.externalWork, &restoredCounters_.externalWork, sizeof(double)) != 0)
+        auto differ = [&](double a, double b)
+        { return std::fabs(a - b) > 1e-12 * std::max({std::fabs(a), std::fabs(b), 1e-300}); };
+        if (differ(c.hourglassWork, restoredCounters_.hourglassWork) ||
+            differ(c.externalWork, restoredCounters_.externalWork))
             throw std::runtime_error("the saved works (hourglass " + std::to_string(restoredCounters_.hourglassWork) +
                                      " J, external " + std::to_string(restoredCounters_.externalWork) +
                                      " J) are not the sums of the saved per-particle works (" +
@@ -169,11 +186,11 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
     }
     if (contact_.active())
     {
-        Impl::scatterFromGidOrder(field("contact_force"), contact_.forces(), gid, n);
-        Impl::scatterFromGidOrder(field("contact_potential"), contact_.potentials(), gid, n);
-        Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, n);
-        Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid, n);
-        Impl::scatterFromGidOrder(field("contact_friction_work"), contact_.frictionWorks(), gid, n);
+        Impl::scatterFromGidOrder(field("contact_force"), contact_.forces(), gid, n, owned);
+        Impl::scatterFromGidOrder(field("contact_potential"), contact_.potentials(), gid, n, owned);
+        Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, n, owned);
+        Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid, n, owned);
+        Impl::scatterFromGidOrder(field("contact_friction_work"), contact_.frictionWorks(), gid, n, owned);
         refreshGhostPositions(ghosts_, contact_.searchPositions());
         double const friction = contact_.frictionWork();
         if (std::memcmp(&friction, &s.frictionWork, sizeof(double)) != 0)
@@ -213,9 +230,9 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                                                    : std::string("none (no cohesive pairs)")));
         auto phi = Kokkos::create_mirror_view(pairIntegrity_);
         auto body = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.body);
-        Kokkos::View<int*, Kokkos::HostSpace> selected("selected", n);
-        long broken = 0;
-        for (std::size_t k = 0; k < n; ++k)
+        Kokkos::View<int*, Kokkos::HostSpace> selected("selected", std::size_t(numRows_));
+        long broken = 0, touched = 0; // broken pairs of the owned rows, of all rows
+        for (std::size_t k = 0; k < std::size_t(numRows_); ++k)
         {
             long const length = rows.count(LocalIndex(k));
             std::size_t const g = std::size_t(gid(k));
@@ -240,10 +257,13 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                     selected(k) = bodiesHost_[std::size_t(body(k))].pairFailure.keepsReferenceCorrection()
                                       ? RowKeepsReference
                                       : RowRecorrected;
-                    ++broken;
+                    broken += k < owned;
+                    ++touched;
                 }
             }
         }
+        long const ownedBroken = broken;
+        broken = ranks_.sum(broken);
         if (broken != s.brokenPairs)
             throw std::runtime_error("the saved pair mask has " + std::to_string(broken) +
                                      " broken pairs, the saved count " +
@@ -256,14 +276,16 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
             Kokkos::deep_copy(rowIntegrityChanged_, 0);
         }
         auto countHost = Kokkos::create_mirror_view(brokenCount_);
-        countHost(0) = broken;
+        countHost(0) = ownedBroken;
         Kokkos::deep_copy(brokenCount_, countHost);
-        if (broken > 0)
+        if (touched > 0)
         {
             Kokkos::deep_copy(rowLostPair_, selected);
             updateRowsThatLostPairs();
         }
     }
+    exchangeMotion();
+    exchangeStressState(false);
     refreshGhostMotion(ghosts_, p_);
     refreshGhostStressState();
 }

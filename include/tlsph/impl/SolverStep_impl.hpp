@@ -317,7 +317,7 @@ void Solver<MemorySpace>::exchangeMotion()
 }
 
 template <class MemorySpace>
-void Solver<MemorySpace>::exchangeStressState()
+void Solver<MemorySpace>::exchangeStressState(bool flagFailures)
 {
     if (!ranks_.distributed())
         return;
@@ -348,7 +348,8 @@ void Solver<MemorySpace>::exchangeStressState()
             if (failed(n + k) != before(k))
             {
                 before(k) = failed(n + k);
-                flags.failedNow();
+                if (flagFailures)
+                    flags.failedNow();
             }
         });
 }

@@ -1,0 +1,237 @@
+// `tlsph run` under mpirun (src/RunRanks.hpp), in process: every rank runs the runner on its part
+// of a case, and rank 0's files are compared with those of a run on one process (which every rank
+// makes alone, into its own folder): the particle frames and checkpoints bitwise, the works and
+// energies of the checkpoints to 1e-12 (sums over the ranks). Then a checkpoint of the many-rank
+// run continues on all ranks and on one, and both end as the uninterrupted run; a run that goes
+// unstable stops every rank with one report; a bad case file throws the same located error on
+// every rank.
+#include "CaseReader.hpp"
+#include "CaseRun.hpp"
+#include "Checkpoint.hpp"
+#include "OutputHdf5.hpp"
+
+#include <gtest/gtest.h>
+#include <mpi.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+int worldRank()
+{
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+}
+int worldSize()
+{
+    int s = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &s);
+    return s;
+}
+
+// A folder shared by the ranks (rank 0 names it, every rank gets the name).
+std::string sharedFolder(std::string const& name)
+{
+    char path[256] = {};
+    if (worldRank() == 0)
+    {
+        auto const p = fs::temp_directory_path() / ("tlsph_mpi_run_" + std::to_string(::getpid())) / name;
+        fs::remove_all(p);
+        fs::create_directories(p.parent_path());
+        std::snprintf(path, sizeof path, "%s", p.string().c_str());
+    }
+    MPI_Bcast(path, sizeof path, MPI_CHAR, 0, MPI_COMM_WORLD);
+    return path;
+}
+
+std::string writeCase(std::string const& folder, std::string const& text)
+{
+    std::string const file = folder + "_case.yaml";
+    if (worldRank() == 0)
+        std::ofstream(file) << text;
+    MPI_Barrier(MPI_COMM_WORLD);
+    return file;
+}
+
+tlsph::RunSummary run(std::string const& file, std::string const& out, bool alone, std::string const& restart = "",
+                      long abortAfter = -1)
+{
+    std::ostringstream log;
+    tlsph::RunOptions o;
+    o.output = out;
+    o.restart = restart;
+    o.plot = false;
+    o.progress = false;
+    o.log = &log;
+    o.alone = alone;
+    o.abortAfterSteps = abortAfter;
+    auto const s = tlsph::runDynamicsCase(tlsph::CaseNode::load(file), o);
+    MPI_Barrier(MPI_COMM_WORLD); // rank 0's files are complete
+    return s;
+}
+
+bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool close(double a, double b) { return std::fabs(a - b) <= 1e-12 * std::max({std::fabs(a), std::fabs(b), 1e-300}); }
+
+// Rank 0: two checkpoints of the same state, written by runs on different numbers of ranks.
+void expectSameCheckpoint(std::string const& a, std::string const& b)
+{
+    if (worldRank() != 0)
+        return;
+    SCOPED_TRACE(a + " vs " + b);
+    auto const A = tlsph::readCheckpoint(a), B = tlsph::readCheckpoint(b);
+    EXPECT_EQ(A.counters.step, B.counters.step);
+    EXPECT_TRUE(sameBits(A.counters.time, B.counters.time));
+    EXPECT_TRUE(sameBits(A.counters.dt, B.counters.dt));
+    EXPECT_TRUE(sameBits(A.counters.nextStepLimit, B.counters.nextStepLimit));
+    EXPECT_TRUE(close(A.counters.hourglassWork, B.counters.hourglassWork));
+    EXPECT_TRUE(close(A.counters.externalWork, B.counters.externalWork));
+    EXPECT_EQ(A.solver.brokenPairs, B.solver.brokenPairs);
+    EXPECT_EQ(A.solver.rowLength, B.solver.rowLength);
+    EXPECT_EQ(A.solver.pairMask, B.solver.pairMask);
+    ASSERT_EQ(A.solver.fields.size(), B.solver.fields.size());
+    for (std::size_t f = 0; f < A.solver.fields.size(); ++f)
+        EXPECT_EQ(std::memcmp(A.solver.fields[f].values.data(), B.solver.fields[f].values.data(),
+                              A.solver.fields[f].values.size() * sizeof(double)),
+                  0)
+            << "solver field " << A.solver.fields[f].name;
+    auto pa = A.particles;
+    auto pb = B.particles;
+    ASSERT_EQ(pa.numOwned, pb.numOwned);
+    tlsph::forEachParticleFieldPair(pa, pb,
+                                    [&](char const* name, auto& va, auto& vb)
+                                    {
+                                        EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.span() * sizeof(*va.data())), 0)
+                                            << "particle field " << name;
+                                    });
+}
+
+// Rank 0: the last frame of two runs, every dataset bitwise.
+void expectSameFrame(std::string const& a, std::string const& b, long step, long particles)
+{
+    if (worldRank() != 0)
+        return;
+    auto const name = "/particles_" + std::string(9 - std::to_string(step).size(), '0') + std::to_string(step) + ".h5";
+    auto fa = tlsph::Hdf5File::openReadOnly(a + name), fb = tlsph::Hdf5File::openReadOnly(b + name);
+    for (char const* field : {"x", "velocity", "damage"})
+    {
+        std::size_t const size = (std::string(field) == "damage" ? 1 : 3) * std::size_t(particles);
+        std::vector<double> va(size), vb(size);
+        fa.read(field, va.data(), va.size());
+        fb.read(field, vb.data(), vb.size());
+        EXPECT_EQ(std::memcmp(va.data(), vb.data(), va.size() * sizeof(double)), 0) << field << " in " << name;
+    }
+}
+
+// A copper plate on a mirror plane, struck by a piston, with hourglass control and Johnson-Cook
+// damage to failure (D1 = 0.01): pairs break, rows are recomputed, on both sides of the cuts.
+std::string const plateCase = "problem: dynamics\n"
+                              "dimension: 2\n"
+                              "bodies:\n"
+                              "  - {name: plate, shape: box, min: [0.0, 0.0], max: [1.0e-3, 3.0e-3], spacing: 5.0e-5,\n"
+                              "     material: {library: ofhc_copper, D1: 0.01, D2: 0.0}, hourglass: 0.5}\n"
+                              "boundary_conditions:\n"
+                              "  - {name: piston, type: velocity, region: {min: [-1.0, -1.0], max: [5.0e-5, 1.0]},\n"
+                              "     velocity: [300.0, 0.0]}\n"
+                              "  - {type: symmetry_plane, normal: y, position: 0.0}\n"
+                              "time: {end_time: 5.0e-7}\n"
+                              "output: {interval: 2.0e-7, timeseries_interval: 2.0e-8, fields: [velocity, damage]}\n"
+                              "checkpoint: {interval: 60, keep: 10}\n"
+                              "probes:\n"
+                              "  - {name: v_face, quantity: velocity_x, region: {min: [0.0, 0.0], max: [1.0e-4, 3.0e-3]}}\n";
+
+TEST(MpiRun, ManyRanksWriteTheFilesOfOneAndRestartOnAny)
+{
+    auto const root = sharedFolder("plate");
+    auto const file = writeCase(root, plateCase);
+    // Every rank alone, into its own folder; rank 0's is the reference.
+    std::string const alone = root + "/alone_" + std::to_string(worldRank());
+    auto const one = run(file, alone, true);
+    ASSERT_EQ(one.status, "finished");
+    std::string const reference = root + "/alone_0";
+
+    std::string const many = root + "/many";
+    auto const s = run(file, many, false);
+    ASSERT_EQ(s.status, "finished") << s.message;
+    EXPECT_EQ(s.steps, one.steps);
+    EXPECT_EQ(s.particles, one.particles);
+    EXPECT_TRUE(close(s.energyError, one.energyError) || std::fabs(s.energyError - one.energyError) < 1e-12);
+    std::string const last = "/" + tlsph::checkpointName(s.steps);
+    expectSameCheckpoint(reference + last, many + last);
+    expectSameFrame(reference, many, s.steps, s.particles);
+    if (worldRank() == 0)
+    {
+        auto const ck = tlsph::readCheckpoint(many + last);
+        EXPECT_GT(ck.solver.brokenPairs, 0) << "the case breaks pairs";
+        std::printf("[mpi run] plate on %d ranks: %ld particles, %ld steps, %ld broken pairs: the checkpoint and "
+                    "frame of one rank, bitwise\n",
+                    worldSize(), s.particles, s.steps, ck.solver.brokenPairs);
+    }
+
+    // The many-rank checkpoint at step 60 continues on all ranks and on one process.
+    std::string const middle = many + "/" + tlsph::checkpointName(60);
+    auto const again = run(file, root + "/restart_many", false, middle);
+    ASSERT_EQ(again.status, "finished") << again.message;
+    expectSameCheckpoint(reference + last, root + "/restart_many" + last);
+    if (worldRank() == 0)
+    {
+        auto const alone0 = run(file, root + "/restart_alone", true, middle);
+        EXPECT_EQ(alone0.status, "finished");
+    }
+    else
+        MPI_Barrier(MPI_COMM_WORLD); // rank 0's run() ends with one
+    expectSameCheckpoint(reference + last, root + "/restart_alone" + last);
+}
+
+TEST(MpiRun, AnUnstableRunStopsEveryRankWithOneReport)
+{
+    auto const root = sharedFolder("unstable");
+    // A piston at 20 km/s, faster than the wave: it inverts the particles ahead of it.
+    std::string text = plateCase;
+    text.replace(text.find("velocity: [300.0, 0.0]"), 22, "velocity: [20000.0, 0.0]");
+    auto const file = writeCase(root, text);
+    auto const s = run(file, root + "/out", false);
+    EXPECT_EQ(s.status, "unstable");
+    EXPECT_EQ(s.exitCode, 2);
+    EXPECT_NE(s.message.find("of body 0 'plate'"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find(", rank "), std::string::npos) << s.message;
+    // The same report on every rank.
+    long length = long(s.message.size()), longest = 0, shortest = 0;
+    MPI_Allreduce(&length, &longest, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Allreduce(&length, &shortest, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+    EXPECT_EQ(longest, shortest);
+    if (worldRank() == 0)
+        std::printf("[mpi run] %s\n", s.message.c_str());
+}
+
+TEST(MpiRun, ABadCaseFileGivesTheSameLocatedErrorOnEveryRank)
+{
+    auto const root = sharedFolder("bad");
+    std::string text = plateCase;
+    text.replace(text.find("spacing: 5.0e-5"), 15, "spacing: -5.0e-5");
+    auto const file = writeCase(root, text);
+    std::string what;
+    try
+    {
+        run(file, root + "/out", false);
+    }
+    catch (std::exception const& e)
+    {
+        what = e.what();
+    }
+    EXPECT_NE(what.find("_case.yaml:4:"), std::string::npos) << what;
+    EXPECT_NE(what.find("spacing"), std::string::npos) << what;
+    long length = long(what.size()), longest = 0, shortest = 0;
+    MPI_Allreduce(&length, &longest, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Allreduce(&length, &shortest, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+    EXPECT_EQ(longest, shortest);
+    EXPECT_FALSE(fs::exists(root + "/out")) << "nothing written";
+}
+} // namespace
