@@ -2,6 +2,7 @@
 //
 //   tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--contact]
 //              [--mesh-fill TRIANGLES,PARTICLES]
+//   mpirun -np R tlsph_perf [--particles N[,N...]] ...   (the step on R ranks, one line per rank)
 //
 // --mesh-fill: the time to fill a closed triangle mesh (a UV sphere of about TRIANGLES
 // triangles) with about PARTICLES particles (shape: mesh), and to check the mesh.
@@ -23,6 +24,10 @@
 
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/Lattice.hpp>
+#ifdef TLSPH_HAVE_MPI
+#include <tlsph/RankParticles.hpp>
+#include <mpi.h>
+#endif
 #include <tlsph/ParticleBuilder.hpp>
 #include <tlsph/Solver.hpp>
 #include <tlsph/materials/MaterialParameters.hpp>
@@ -77,13 +82,22 @@ enum class Problem
     Peer
 };
 
-void runOne(long target, int steps, tlsph::PairGradientSource source, Problem problem, int sliceWidth)
+struct PerfProblem
 {
+    tlsph::ParticleBuilder pb{3};
+    tlsph::BodyModel body;
+    tlsph::SolverSettings settings;
+};
+
+// A cubic lattice block of about `target` particles (spacing 1 mm, h = 1.2 dx).
+PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem problem, int sliceWidth)
+{
+    PerfProblem out;
     int const m = std::max(2, int(std::lround(std::cbrt(double(target)))));
     double const dx = 1e-3;
     bool const peer = problem == Problem::Peer;
     double const rho = peer ? 8960.0 : 7850.0;
-    tlsph::ParticleBuilder pb(3);
+    auto& pb = out.pb;
     pb.addBody(tlsph::latticeBox(3, {0, 0, 0}, {m * dx, m * dx, m * dx}, dx), 0, dx, rho, 1.2);
     tlsph::MaterialParameters mp;
     mp.name = peer ? "peer_copper" : "perf_steel";
@@ -92,7 +106,7 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     mp.values = {{"density", rho}, {"youngs_modulus", peer ? 124e9 : 200e9}, {"poisson_ratio", peer ? 0.34 : 0.3}};
     if (peer)
         mp.values["yield_stress"] = 90e6;
-    tlsph::BodyModel body;
+    auto& body = out.body;
     body.material = tlsph::makeMaterial(mp);
     body.spacing = dx;
     if (peer)
@@ -104,11 +118,85 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     for (std::size_t i = 0; i < pb.size(); ++i)
         pb.v[i] = peer ? std::array<double, 3>{50.0 * (pb.X[i][0] / (m * dx) - 0.5), 0.0, 0.0}
                        : std::array<double, 3>{1.0 * std::sin(pb.X[i][1] / (m * dx) * M_PI), 0.0, 0.0};
-    tlsph::SolverSettings s;
+    auto& s = out.settings;
     s.dim = 3;
     s.cfl = peer ? 0.1 : s.cfl;
     s.pairGradient = source;
     s.pairSliceWidth = sliceWidth;
+    return out;
+}
+
+#ifdef TLSPH_HAVE_MPI
+// Under mpirun: the block cut over the ranks (tlsph/RankParticles.hpp). Rank 0 prints the CSV line
+// of all particles (the slowest rank's time) and a line per rank: its particles and halo, its
+// particle-steps/s, the bytes it sends per step and its time in the halo exchanges.
+void runRanks(long target, int steps, tlsph::PairGradientSource source, Problem problem, int sliceWidth)
+{
+    int rank = 0, size = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+    auto const pr = perfProblem(target, source, problem, sliceWidth);
+    auto const part = tlsph::distributeParticles<MemSpace>(pr.pb.build<Kokkos::HostSpace>(), pr.settings, MPI_COMM_WORLD);
+    tlsph::Solver<MemSpace> solver(part.particles, {pr.body}, pr.settings, part.halo);
+    long const owned = solver.particles().numOwned;
+    long const n = long(pr.pb.size());
+    long pairs = 0;
+    {
+        // The owned rows' pairs (the list also holds the halo's first-layer rows).
+        auto const list = tlsph::hostCopy(solver.referenceList());
+        auto const rows = list.rows();
+        for (tlsph::LocalIndex i = 0; i < tlsph::LocalIndex(owned); ++i)
+            pairs += rows.count(i);
+        MPI_Allreduce(MPI_IN_PLACE, &pairs, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
+    }
+    solver.step(); // warm-up
+    ExecSpace().fence();
+    MPI_Barrier(MPI_COMM_WORLD);
+    Kokkos::Timer timer;
+    double const sentBefore = solver.ranks().bytesSent();
+    auto status = solver.run(1e30, steps);
+    ExecSpace().fence();
+    double mine = timer.seconds(), seconds = 0.0;
+    MPI_Allreduce(&mine, &seconds, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+    double const sentPerStep = (solver.ranks().bytesSent() - sentBefore) / steps;
+    if (!status.ok() && rank == 0)
+        fmt::print(stderr, "run stopped: {}\n", status.describe());
+    // Again with the fenced phase timers: the time in the exchanges.
+    solver.setPhaseTiming(true);
+    auto const t0 = solver.timers();
+    solver.run(1e30, steps);
+    solver.setPhaseTiming(false);
+    double const halo = (solver.timers().halo - t0.halo) / steps;
+    if (rank == 0)
+        fmt::print("{},{:.2f},{},{:.4f},{:.4e},{:.4e}\n", n, double(pairs) / n, steps, seconds,
+                   double(n) * steps / seconds, double(pairs) * steps / seconds);
+    struct Line
+    {
+        double owned, halo, firstLayer, rate, sent, haloTime, step;
+    } line{double(owned), double(part.halo.particles), double(part.halo.rows), double(owned) * steps / mine,
+           sentPerStep, halo, mine / steps};
+    std::vector<Line> all(static_cast<std::size_t>(size));
+    MPI_Gather(&line, sizeof(Line), MPI_BYTE, all.data(), sizeof(Line), MPI_BYTE, 0, MPI_COMM_WORLD);
+    if (rank == 0)
+        for (int r = 0; r < size; ++r)
+        {
+            auto const& l = all[std::size_t(r)];
+            fmt::print("#   rank {}: {:.0f} particles, halo {:.0f} ({:.1f} %; first layer {:.0f}), {:.3e} particle-steps/s, "
+                       "{:.1f} kB sent per step, halo exchange {:.2e} s of a {:.2e} s step ({:.1f} %)\n",
+                       r, l.owned, l.halo, 100.0 * l.halo / l.owned, l.firstLayer, l.rate, l.sent / 1e3, l.haloTime,
+                       l.step, 100.0 * l.haloTime / l.step);
+        }
+}
+#endif
+
+void runOne(long target, int steps, tlsph::PairGradientSource source, Problem problem, int sliceWidth)
+{
+    auto const pr = perfProblem(target, source, problem, sliceWidth);
+    auto const& pb = pr.pb;
+    auto const& body = pr.body;
+    auto const& s = pr.settings;
+    bool const peer = problem == Problem::Peer;
+    double const dx = 1e-3;
     tlsph::Solver<MemSpace> solver(pb.build<MemSpace>(), {body}, s);
     long const n = solver.particles().numOwned;
     long const pairs = solver.referenceList().numPairsInRows();
@@ -293,6 +381,16 @@ std::vector<long> parseList(std::string const& s)
 
 int main(int argc, char* argv[])
 {
+#ifdef TLSPH_HAVE_MPI
+    MPI_Init(&argc, &argv);
+    int worldSize = 1;
+    MPI_Comm_size(MPI_COMM_WORLD, &worldSize);
+    bool const ranks = worldSize > 1; // under mpirun -np N: the step on N ranks (runRanks)
+    struct Finalize
+    {
+        ~Finalize() { MPI_Finalize(); }
+    } finalizeMpi;
+#endif
     std::vector<long> sizes = {1000, 8000, 64000, 216000, 1000000};
     int steps = 20;
     int threads = 0;
@@ -367,6 +465,21 @@ int main(int argc, char* argv[])
             Kokkos::finalize();
             return 0;
         }
+#ifdef TLSPH_HAVE_MPI
+        if (ranks)
+        {
+            int rank = 0;
+            MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+            if (rank == 0)
+                fmt::print("# {} ranks\nparticles,neighbours_per_particle,steps,seconds,particle_steps_per_second,"
+                           "interactions_per_second\n",
+                           worldSize);
+            for (long n : sizes)
+                runRanks(n, steps, source, problem, sliceWidth);
+            Kokkos::finalize();
+            return 0;
+        }
+#endif
         fmt::print("# triad bandwidth {:.1f} GB/s\n", triadBandwidth(20000000));
         fmt::print("particles,neighbours_per_particle,steps,seconds,particle_steps_per_second,interactions_per_second\n");
         for (long n : sizes)

@@ -1,6 +1,6 @@
 #pragma once
-// A static partition of the reference configuration over ranks, and the halo each part needs:
-// the first piece of running on many ranks (MPI). The total Lagrangian pairs never change, so a
+// A static partition of the reference configuration over ranks, and the halo each part needs
+// (the many-rank solver: tlsph/RankParticles.hpp). The total Lagrangian pairs never change, so a
 // particle never migrates for the internal forces: the partition and its halo are made once.
 //
 // Two partitions, both balanced by a weight per particle (its reference pairs: the work of its

@@ -1,9 +1,10 @@
 #pragma once
 // Particle state as a structure of arrays: one labelled Kokkos View per field.
 //
-// Local indices [0, numOwned) are the particles this process owns; ghosts (copies of other
-// processes' particles, for a later MPI domain decomposition) are appended after them in
-// [numOwned, numTotal). Every particle carries a globally unique id beside its local index.
+// Local indices [0, numOwned) are the particles this process owns; ghosts are appended after
+// them in [numOwned, numTotal): on many ranks first the halo (copies of other ranks' particles,
+// tlsph/RankParticles.hpp), then the mirror particles of symmetry planes (tlsph/MirrorGhosts.hpp).
+// Every particle carries a globally unique id beside its local index.
 #include <tlsph/Types.hpp>
 
 #include <string>

@@ -48,7 +48,10 @@ void describeThreadBinding()
 #endif
 }
 
-// MPI for the whole command (a plain start is one rank). An error on some ranks only (most are
+// MPI for the whole command when a launcher started it (mpirun, srun: their environment names
+// the job's ranks); a plain start is one rank without MPI, so that a plain run needs no MPI
+// runtime (an Open MPI singleton start forks a server, which a file-size limit or a container
+// may not allow). An error on some ranks only (most are
 // seen by every rank at once: a bad case file) must not leave the others waiting: the ranks that
 // fail meet in a barrier of their own communicator; if every rank arrives, rank 0 prints the
 // message and all exit with 1; if not within a few seconds, the failing rank prints it with its
@@ -58,6 +61,11 @@ struct MpiSession
     MpiSession(int& argc, char**& argv)
     {
 #ifdef TLSPH_HAVE_MPI
+        bool launched = false;
+        for (char const* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "MPI_LOCALNRANKS"})
+            launched = launched || std::getenv(v) != nullptr;
+        if (!launched)
+            return;
         MPI_Init(&argc, &argv);
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         MPI_Comm_size(MPI_COMM_WORLD, &size);
@@ -70,6 +78,8 @@ struct MpiSession
     ~MpiSession()
     {
 #ifdef TLSPH_HAVE_MPI
+        if (errors == MPI_COMM_NULL)
+            return;
         MPI_Comm_free(&errors);
         MPI_Finalize();
 #endif

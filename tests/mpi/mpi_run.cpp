@@ -234,4 +234,31 @@ TEST(MpiRun, ABadCaseFileGivesTheSameLocatedErrorOnEveryRank)
     EXPECT_EQ(longest, shortest);
     EXPECT_FALSE(fs::exists(root + "/out")) << "nothing written";
 }
+
+// Contact between bodies is not distributed yet: every rank refuses the case with the same message
+// before anything is written.
+TEST(MpiRun, ContactIsRefusedOnManyRanks)
+{
+    auto const root = sharedFolder("contact");
+    auto const file = writeCase(root, "problem: dynamics\n"
+                                      "dimension: 1\n"
+                                      "bodies:\n"
+                                      "  - {name: flyer, shape: box, min: [-0.001], max: [0.0], spacing: 1.0e-4,\n"
+                                      "     material: ofhc_copper, velocity: [100.0]}\n"
+                                      "  - {name: target, shape: box, min: [1.0e-4], max: [0.002], spacing: 1.0e-4,\n"
+                                      "     material: ofhc_copper}\n"
+                                      "contact: {type: particle_to_particle}\n"
+                                      "time: {end_time: 1.0e-7}\n");
+    std::string what;
+    try
+    {
+        run(file, root + "/out", false);
+    }
+    catch (std::exception const& e)
+    {
+        what = e.what();
+    }
+    EXPECT_NE(what.find("contact between bodies cannot run on many ranks yet"), std::string::npos) << what;
+    EXPECT_FALSE(fs::exists(root + "/out")) << "nothing written";
+}
 } // namespace
