@@ -79,6 +79,7 @@ if(TLSPH_HAVE_MPI)
     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_halo.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_solver.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_run.cpp)
   target_include_directories(tlsph_mpi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(tlsph_mpi_tests PRIVATE TLSPH_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   target_link_libraries(tlsph_mpi_tests PRIVATE tlsph GTest::gtest)
   target_compile_options(tlsph_mpi_tests PRIVATE ${TLSPH_WARNINGS})
   foreach(ranks 2 3)
@@ -88,6 +89,8 @@ if(TLSPH_HAVE_MPI)
     set_tests_properties(mpi_${ranks}ranks PROPERTIES LABELS unit PROCESSORS 2 TIMEOUT 300
       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_PROC_BIND=false;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
+  # The 3-rank job continues a checkpoint of the 2-rank job (MpiRun.ACheckpointOfAnotherRankCount...).
+  set_tests_properties(mpi_3ranks PROPERTIES DEPENDS mpi_2ranks)
 endif()
 
 add_subdirectory(consumer)

@@ -33,6 +33,52 @@ struct HaloNeighbour
     std::vector<LocalIndex> send, receive;
 };
 
+namespace Impl
+{
+// One field's rows into (Pack) or out of the exchange buffer, a row of `columns` values at
+// column `at` of buffer rows `width` wide.
+template <bool Pack, class View, class MemorySpace>
+struct HaloRows
+{
+    using T = typename View::non_const_value_type;
+    View field;
+    Kokkos::View<LocalIndex*, MemorySpace> index;
+    Kokkos::View<double*, MemorySpace> buffer;
+    std::size_t width = 0, at = 0;
+    int columns = 1, inner = 1;
+
+    KOKKOS_INLINE_FUNCTION void operator()(long k) const
+    {
+        int const i = index(k);
+        double* row = &buffer(std::size_t(k) * width + at);
+        for (int c = 0; c < columns; ++c)
+        {
+            if constexpr (int(View::rank) == 1)
+            {
+                if constexpr (Pack)
+                    row[c] = double(field(i));
+                else
+                    field(i) = T(row[c]);
+            }
+            else if constexpr (int(View::rank) == 2)
+            {
+                if constexpr (Pack)
+                    row[c] = double(field(i, c));
+                else
+                    field(i, c) = T(row[c]);
+            }
+            else
+            {
+                if constexpr (Pack)
+                    row[c] = double(field(i, c / inner, c % inner));
+                else
+                    field(i, c / inner, c % inner) = T(row[c]);
+            }
+        }
+    }
+};
+} // namespace Impl
+
 template <class MemorySpace>
 class HaloExchange
 {
@@ -68,6 +114,7 @@ class HaloExchange
     // Sends the rows `send` of every field (Views of doubles or ints: one value, a vector or a
     // tensor per row) and writes the rows received into the rows `receive`: all fields in one
     // message per neighbour rank (ints travel as doubles, exactly: they are far below 2^53).
+    // An empty View (no rows) is skipped: a caller passes the fields its problem needs.
     template <class... Views>
     void exchange(Views const&... fields)
     {
@@ -118,6 +165,8 @@ class HaloExchange
                           std::is_same<typename View::non_const_value_type, int>::value,
                       "tlsph::HaloExchange: fields of doubles or ints");
         static_assert(int(View::rank) >= 1 && int(View::rank) <= 3, "tlsph::HaloExchange: rows of up to 3x3");
+        if (field.extent(0) == 0)
+            return 0; // not exchanged
         std::size_t w = 1;
         for (int r = 1; r < int(View::rank); ++r)
             w *= field.extent(r);
@@ -129,42 +178,19 @@ class HaloExchange
     void copyRows(View const& field, std::size_t width, std::size_t& offset)
     {
         using exec = typename MemorySpace::execution_space;
-        using T = typename View::non_const_value_type;
-        std::size_t const w = rowWidth(field), at = offset;
-        offset += w;
-        auto const index = Pack ? sendIndex_ : receiveIndex_;
-        auto const buffer = Pack ? sendBuffer_ : receiveBuffer_;
-        int const inner = int(View::rank) == 3 ? int(field.extent(2)) : 1;
-        Kokkos::parallel_for(
-            Pack ? "tlsph::HaloExchange::pack" : "tlsph::HaloExchange::unpack",
-            Kokkos::RangePolicy<exec>(0, index.extent(0)), KOKKOS_LAMBDA(long k) {
-                int const i = index(k);
-                double* row = &buffer(std::size_t(k) * width + at);
-                for (int c = 0; c < int(w); ++c)
-                {
-                    if constexpr (int(View::rank) == 1)
-                    {
-                        if constexpr (Pack)
-                            row[c] = double(field(i));
-                        else
-                            field(i) = T(row[c]);
-                    }
-                    else if constexpr (int(View::rank) == 2)
-                    {
-                        if constexpr (Pack)
-                            row[c] = double(field(i, c));
-                        else
-                            field(i, c) = T(row[c]);
-                    }
-                    else
-                    {
-                        if constexpr (Pack)
-                            row[c] = double(field(i, c / inner, c % inner));
-                        else
-                            field(i, c / inner, c % inner) = T(row[c]);
-                    }
-                }
-            });
+        if (rowWidth(field) == 0)
+            return;
+        Impl::HaloRows<Pack, View, MemorySpace> f;
+        f.field = field;
+        f.index = Pack ? sendIndex_ : receiveIndex_;
+        f.buffer = Pack ? sendBuffer_ : receiveBuffer_;
+        f.width = width;
+        f.at = offset;
+        f.columns = int(rowWidth(field));
+        f.inner = int(View::rank) == 3 ? int(field.extent(2)) : 1;
+        offset += rowWidth(field);
+        Kokkos::parallel_for(Pack ? "tlsph::HaloExchange::pack" : "tlsph::HaloExchange::unpack",
+                             Kokkos::RangePolicy<exec>(0, f.index.extent(0)), f);
     }
 
     static bool mpiTakesDevicePointers()

@@ -51,6 +51,10 @@ std::string sharedFolder(std::string const& name)
     return path;
 }
 
+// The many-rank run of this job, kept for the job on another number of ranks (CTest runs the
+// 2-rank job before the 3-rank one): <build>/test-output/mpi_run/ranks_<N>.
+fs::path keptRun(int ranks) { return fs::path(TLSPH_BINARY_DIR) / "test-output" / "mpi_run" / ("ranks_" + std::to_string(ranks)); }
+
 std::string writeCase(std::string const& folder, std::string const& text)
 {
     std::string const file = folder + "_case.yaml";
@@ -157,7 +161,13 @@ TEST(MpiRun, ManyRanksWriteTheFilesOfOneAndRestartOnAny)
     ASSERT_EQ(one.status, "finished");
     std::string const reference = root + "/alone_0";
 
-    std::string const many = root + "/many";
+    std::string const many = keptRun(worldSize()).string();
+    if (worldRank() == 0)
+    {
+        fs::remove_all(many);
+        fs::create_directories(fs::path(many).parent_path());
+    }
+    MPI_Barrier(MPI_COMM_WORLD);
     auto const s = run(file, many, false);
     ASSERT_EQ(s.status, "finished") << s.message;
     EXPECT_EQ(s.steps, one.steps);
@@ -188,6 +198,30 @@ TEST(MpiRun, ManyRanksWriteTheFilesOfOneAndRestartOnAny)
     else
         MPI_Barrier(MPI_COMM_WORLD); // rank 0's run() ends with one
     expectSameCheckpoint(reference + last, root + "/restart_alone" + last);
+}
+
+// A checkpoint written by the job on another number of ranks continues on this one and ends as
+// this job's uninterrupted run (itself the same bits as one rank's).
+TEST(MpiRun, ACheckpointOfAnotherRankCountContinuesHere)
+{
+    std::string const middle = "/" + tlsph::checkpointName(60);
+    int other = 0;
+    for (int r = 2; r < worldSize() && other == 0; ++r) // the jobs CTest ran before this one
+        if (fs::exists(keptRun(r).string() + middle))
+            other = r;
+    if (other == 0)
+        GTEST_SKIP() << "no checkpoint of another rank count in " << keptRun(0).parent_path()
+                     << " (CTest's 2-rank job writes one before the 3-rank job)";
+    auto const root = sharedFolder("other_ranks");
+    auto const file = writeCase(root, plateCase);
+    auto const s = run(file, root + "/out", false, keptRun(other).string() + middle);
+    ASSERT_EQ(s.status, "finished") << s.message;
+    std::string const last = "/" + tlsph::checkpointName(s.steps);
+    expectSameCheckpoint(keptRun(worldSize()).string() + last, root + "/out" + last);
+    if (worldRank() == 0)
+        std::printf("[mpi run] a %d-rank checkpoint of step 60 continued on %d ranks: the uninterrupted run's "
+                    "checkpoint of step %ld, bitwise\n",
+                    other, worldSize(), s.steps);
 }
 
 TEST(MpiRun, AnUnstableRunStopsEveryRankWithOneReport)

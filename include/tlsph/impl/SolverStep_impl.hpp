@@ -310,10 +310,18 @@ void Solver<MemorySpace>::exchangeMotion()
 {
     if (!ranks_.distributed())
         return;
-    if (anyPairFailure_) // the detachment rule reads the pair damage of the rows' neighbours
-        ranks_.exchange(p_.x, p_.u, p_.v, p_.pairDamage);
-    else
-        ranks_.exchange(p_.x, p_.u, p_.v);
+    // x and v (the detachment rule also reads the pair damage of the rows' neighbours); u = x - X
+    // is formed here with the bits of the owner's kick-drift.
+    ranks_.exchange(p_.x, p_.v, anyPairFailure_ ? p_.pairDamage : typename Particles::V::Scalar());
+    auto x = p_.x;
+    auto X = p_.X;
+    auto u = p_.u;
+    Kokkos::parallel_for(
+        "tlsph::Solver::haloDisplacement",
+        Kokkos::RangePolicy<execution_space>(execution_space(), p_.numOwned, ghosts_.numSources), KOKKOS_LAMBDA(int i) {
+            for (int c = 0; c < 3; ++c)
+                u(i, c) = x(i, c) - X(i, c);
+        });
 }
 
 template <class MemorySpace>
@@ -321,19 +329,12 @@ void Solver<MemorySpace>::exchangeStressState(bool flagFailures)
 {
     if (!ranks_.distributed())
         return;
-    // The force reads P (and F: hourglass control; Q, r: the factored form), pair breaking the
-    // failure flags and the Cauchy stress.
-    if (stressQ_.extent(0) > 0)
-    {
-        if (anyPairFailure_)
-            ranks_.exchange(p_.F, p_.P, p_.failed, p_.sigma, stressQ_, stressR_);
-        else
-            ranks_.exchange(p_.F, p_.P, p_.failed, stressQ_, stressR_);
-    }
-    else if (anyPairFailure_)
-        ranks_.exchange(p_.F, p_.P, p_.failed, p_.sigma);
-    else
-        ranks_.exchange(p_.F, p_.P, p_.failed);
+    // Only what the next kernels read of a neighbour: P (the force), F (hourglass control),
+    // Q and r (the factored force of recomputed gradients), the failure flags (pairs of failed
+    // particles break) and the Cauchy stress (the pair-stress criteria).
+    using Tensor = typename Particles::V::Tensor;
+    ranks_.exchange(p_.P, anyHourglass_ ? p_.F : Tensor(), anyFailureModel_ ? p_.failed : typename Particles::V::Int(),
+                    anyPairFailure_ ? p_.sigma : Tensor(), stressQ_, stressR_);
     if (haloFailed_.extent(0) == 0)
         return;
     // A halo particle that failed in this step's stress update breaks pairs here too: counted
