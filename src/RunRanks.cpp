@@ -112,19 +112,7 @@ HostParticles RunRanks::gather(HostParticles const& owned) const
 #ifdef TLSPH_HAVE_MPI
     if (!many())
 #endif
-    {
-        // One rank: rows in global-id order.
-        HostParticles out(owned.dim, owned.numOwned);
-        auto src = owned;
-        Impl::checkGids(owned.gid, std::size_t(owned.numOwned));
-        forEachParticleFieldPair(out, src,
-                                 [&](char const*, auto& to, auto& from)
-                                 {
-                                     for (std::size_t k = 0; k < std::size_t(owned.numOwned); ++k)
-                                         Impl::copyRow(to, std::size_t(owned.gid(k)), from, k);
-                                 });
-        return out;
-    }
+        return hostCopyInGidOrder(owned); // one rank: its rows in global-id order
 #ifdef TLSPH_HAVE_MPI
     std::vector<GlobalId> gid(owned.gid.data(), owned.gid.data() + owned.numOwned);
     auto const allGid = gatherOnRoot(gid, comm_, size_, rank_);

@@ -35,8 +35,9 @@ SolverCounters Solver<MemorySpace>::counters() const
             s[1] += ext(i);
         });
     ranks_.sum(works.data(), 2);
+    // The limiting particle is a local index: on many ranks it is not one a checkpoint can keep.
     return {time_, dt_, firstDt_, step_, works[0], works[1], dtNextValid_ ? dtNext_ : 0.0,
-            dtNextValid_ ? dtNextParticle_ : -1};
+            dtNextValid_ && !ranks_.distributed() ? dtNextParticle_ : -1};
 }
 
 template <class MemorySpace>
@@ -49,7 +50,8 @@ void Solver<MemorySpace>::restoreCounters(SolverCounters const& c)
     restoredCounters_ = c;
     countersRestored_ = true;
     dtNext_ = c.nextStepLimit;
-    dtNextParticle_ = c.nextStepParticle;
+    // A local index of the run that wrote it: on many ranks (or from a many-rank run) unknown.
+    dtNextParticle_ = ranks_.distributed() ? -1 : c.nextStepParticle;
     dtNextValid_ = c.nextStepLimit != 0.0;
 }
 
