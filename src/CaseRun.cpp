@@ -681,7 +681,9 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     { return interval > 0.0 ? long(std::floor(t / interval)) : 0L; };
     long lastOutput = index(solver.time(), c.output.interval);
     long lastRow = index(solver.time(), c.output.timeseriesInterval);
-    long lastFrameStep = frames.frames().empty() ? -1 : frames.frames().back().step;
+    // Rank 0 holds the frames (a restart in place adopted them): every rank must take the same
+    // branches below, which gather.
+    long lastFrameStep = ranks.fromRoot(frames.frames().empty() ? -1 : frames.frames().back().step);
     long lastRowStep = solver.stepCount();
     if (restartFile.empty())
     {

@@ -54,6 +54,15 @@ int RunRanks::max(int v) const
     return v;
 }
 
+long RunRanks::fromRoot(long v) const
+{
+#ifdef TLSPH_HAVE_MPI
+    if (many())
+        MPI_Bcast(&v, 1, MPI_LONG, 0, comm_);
+#endif
+    return v;
+}
+
 std::string RunRanks::firstError(std::string const& mine) const
 {
 #ifdef TLSPH_HAVE_MPI

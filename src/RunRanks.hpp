@@ -34,6 +34,7 @@ class RunRanks
     long sum(long v) const;
     void sum(std::vector<double>& v) const; // in place, element by element
     int max(int v) const;
+    long fromRoot(long v) const; // rank 0's value on every rank
     // An error seen on some ranks, on every rank: the first such rank's message ("" if none).
     std::string firstError(std::string const& mine) const;
 

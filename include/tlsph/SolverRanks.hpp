@@ -93,7 +93,7 @@ class SolverRanks
         if (distributed())
         {
             StepReduction all;
-            MPI_Allreduce(&mine, &all, int(sizeof(StepReduction)), MPI_BYTE, stepOp(), halo_.comm);
+            MPI_Allreduce(&mine, &all, 1, stepType(), stepOp(), halo_.comm);
             return all;
         }
 #endif
@@ -151,10 +151,21 @@ class SolverRanks
 
   private:
 #ifdef TLSPH_HAVE_MPI
+    // One StepReduction as one MPI element (MPI may split a buffer between elements only).
+    static MPI_Datatype stepType()
+    {
+        static MPI_Datatype type = []
+        {
+            MPI_Datatype t;
+            MPI_Type_contiguous(int(sizeof(StepReduction)), MPI_BYTE, &t);
+            MPI_Type_commit(&t);
+            return t;
+        }();
+        return type;
+    }
     static void combine(void* in, void* inout, int* len, MPI_Datatype*)
     {
-        // The buffer holds len / sizeof(StepReduction) reductions (MPI_BYTE counts bytes).
-        for (int k = 0; k < *len / int(sizeof(StepReduction)); ++k)
+        for (int k = 0; k < *len; ++k) // len: reductions
         {
             StepReduction a, b;
             std::memcpy(&a, static_cast<char*>(in) + k * sizeof(StepReduction), sizeof a);

@@ -185,6 +185,13 @@ TEST(MpiRun, ManyRanksWriteTheFilesOfOneAndRestartOnAny)
                     worldSize(), s.particles, s.steps, ck.solver.brokenPairs);
     }
 
+    // A restart in place of the finished run takes no step and writes what it had (every rank
+    // takes the same branches: rank 0 alone holds the frames).
+    auto const inPlace = run(file, many, false, many);
+    EXPECT_EQ(inPlace.status, "finished") << inPlace.message;
+    EXPECT_EQ(inPlace.stepsThisRun, 0);
+    expectSameCheckpoint(reference + last, many + last);
+
     // The many-rank checkpoint at step 60 continues on all ranks and on one process.
     std::string const middle = many + "/" + tlsph::checkpointName(60);
     auto const again = run(file, root + "/restart_many", false, middle);
