@@ -369,7 +369,6 @@ long Solver<MemorySpace>::applyPreCracks()
     auto const host = Kokkos::HostSpace();
     auto X = Kokkos::create_mirror_view_and_copy(host, p_.X);
     auto body = Kokkos::create_mirror_view_and_copy(host, p_.body);
-    auto gid = Kokkos::create_mirror_view_and_copy(host, p_.gid);
     auto const list = hostCopy(list_);
     auto const rows = list.rows();
     auto indices = list.indices;
@@ -407,18 +406,16 @@ long Solver<MemorySpace>::applyPreCracks()
             if (j < 0 || j == i)
                 continue;
             int const k = j - first, m = j >= first ? refl(k) : 0;
-            // Between two particles, the segment from the smaller global id: rows (I, J) and
-            // (J, I) then form the same bits, also where (J, I) is a row of another rank only (a
-            // first-layer halo row's pair into the second layer, whose reverse is not here).
-            bool const swap = m == 0 && gid(j) < gid(i);
-            int const from0 = swap ? j : i, to0 = swap ? i : j;
-            double const a[2] = {X(from0, 0), X(from0, 1)}, b[2] = {X(to0, 0), X(to0, 1)};
+            double const a[2] = {X(i, 0), X(i, 1)}, b[2] = {X(j, 0), X(j, 1)};
             bool crosses = false;
             for (auto const& c : settings_.preCracks)
             {
                 if (c.body != body(i))
                     continue;
-                crosses = crosses || segmentsCross(a, b, c.from, c.to);
+                // Between two particles, both directions (the test rounds differently for an end
+                // on the cut): rows (I, J) and (J, I) then agree, also where (J, I) is a row of
+                // another rank only (a first-layer halo row's pair into the second layer).
+                crosses = crosses || segmentsCross(a, b, c.from, c.to) || (m == 0 && segmentsCross(b, a, c.from, c.to));
                 if (m != 0) // the whole body holds the cut's mirror image too
                 {
                     double from[2], to[2];
