@@ -10,6 +10,8 @@
 #include "Checkpoint.hpp"
 #include "OutputHdf5.hpp"
 
+#include "MpiWorld.hpp"
+
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -23,18 +25,8 @@ namespace
 {
 namespace fs = std::filesystem;
 
-int worldRank()
-{
-    int r = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &r);
-    return r;
-}
-int worldSize()
-{
-    int s = 1;
-    MPI_Comm_size(MPI_COMM_WORLD, &s);
-    return s;
-}
+using tlsph::test::worldRank;
+using tlsph::test::worldSize;
 
 // A folder shared by the ranks (rank 0 names it, every rank gets the name).
 std::string sharedFolder(std::string const& name)

@@ -10,6 +10,8 @@
 #include <tlsph/RankParticles.hpp>
 #include <tlsph/Solver.hpp>
 
+#include "MpiWorld.hpp"
+
 #include <gtest/gtest.h>
 #include <mpi.h>
 
@@ -29,18 +31,8 @@ using namespace tlsph;
 using Memory = Kokkos::HostSpace;
 using CaseSolver = Solver<Memory>;
 
-int worldRank()
-{
-    int r = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &r);
-    return r;
-}
-int worldSize()
-{
-    int s = 1;
-    MPI_Comm_size(MPI_COMM_WORLD, &s);
-    return s;
-}
+using tlsph::test::worldRank;
+using tlsph::test::worldSize;
 
 struct Problem
 {
