@@ -19,9 +19,10 @@ inline std::string slurp(std::string const& path)
 }
 
 // abortAfter >= 0: stop dead after that many steps of this run (a simulated kill).
+// alone: under mpirun, this process runs the whole case by itself (RunOptions::alone).
 inline RunSummary runQuietly(std::string const& caseFile, std::string const& out,
                              std::string const& restart = "", long abortAfter = -1,
-                             bool overwrite = false)
+                             bool overwrite = false, bool alone = false)
 {
     std::ostringstream log;
     RunOptions o;
@@ -32,6 +33,7 @@ inline RunSummary runQuietly(std::string const& caseFile, std::string const& out
     o.log = &log;
     o.abortAfterSteps = abortAfter;
     o.overwrite = overwrite;
+    o.alone = alone;
     return runDynamicsCase(CaseNode::load(caseFile), o);
 }
 } // namespace tlsph::test

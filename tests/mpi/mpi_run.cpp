@@ -10,6 +10,7 @@
 #include "Checkpoint.hpp"
 #include "OutputHdf5.hpp"
 
+#include "../HostRunHelpers.hpp"
 #include "MpiWorld.hpp"
 
 #include <gtest/gtest.h>
@@ -59,16 +60,7 @@ std::string writeCase(std::string const& folder, std::string const& text)
 tlsph::RunSummary run(std::string const& file, std::string const& out, bool alone, std::string const& restart = "",
                       long abortAfter = -1)
 {
-    std::ostringstream log;
-    tlsph::RunOptions o;
-    o.output = out;
-    o.restart = restart;
-    o.plot = false;
-    o.progress = false;
-    o.log = &log;
-    o.alone = alone;
-    o.abortAfterSteps = abortAfter;
-    auto const s = tlsph::runDynamicsCase(tlsph::CaseNode::load(file), o);
+    auto const s = tlsph::test::runQuietly(file, out, restart, abortAfter, false, alone);
     MPI_Barrier(MPI_COMM_WORLD); // rank 0's files are complete
     return s;
 }
