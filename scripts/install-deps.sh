@@ -53,7 +53,7 @@ fi
 # ---------------------------------------------------------------- Debian packages
 PACKAGES=(build-essential cmake ninja-build pkg-config dpkg-dev
   libhdf5-dev hdf5-tools libgtest-dev libgmock-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libassimp-dev libopenmpi-dev openmpi-bin
+  libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libassimp-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
   python3 python3-h5py python3-matplotlib python3-numpy)
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -364,14 +364,15 @@ void checkSameReference(HostParticles const& built, HostParticles const& saved,
             if (n != "gid" && n != "body" && n != "X" && n != "mass" && n != "rho0" && n != "h" &&
                 n != "constraint" && n != "prescribedV")
                 return;
-            std::size_t const row = va.span() / std::size_t(a.numOwned);
+            // saved: these rows first (and more after them)
+            std::size_t const row = va.span() / std::size_t(std::max(a.numOwned, LocalIndex(1)));
             for (std::size_t k = 0; k < va.span(); ++k)
                 if (std::memcmp(va.data() + k, vb.data() + k, sizeof(*va.data())) != 0)
                     throw std::runtime_error(fmt::format(
                         "checkpoint '{}' does not belong to this case: field '{}' of particle {} "
                         "differs from what the case builds (another geometry, material or particle "
                         "file)",
-                        file, n, k / row));
+                        file, n, a.gid(k / row)));
         });
 }
 
@@ -465,7 +466,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         if (fs::is_directory(options.restart))
         {
             std::vector<std::string> skipped;
-            restartFile = latestCheckpoint(options.restart, &skipped);
+            restartFile = latestCheckpoint(options.restart, &skipped, ranks);
             for (auto const& sk : skipped)
                 say(log, "restart: skipping " + sk + "\n");
             if (restartFile.empty())
@@ -508,7 +509,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         checkInitialTimeStep(c, solver, ranks);
     else
     {
-        auto const ck = readCheckpoint(restartFile);
+        auto const ck = readCheckpoint(restartFile, ranks); // each rank its block of the rows
         auto const changes = physicsDifferences(ck.physics, physics);
         if (!changes.empty())
         {
@@ -525,32 +526,37 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                 "change only {}; run the changed case from the start (without --restart)",
                 restartFile, c.file, list, may));
         }
+        if (long(ck.rows.total) != n)
+            throw std::runtime_error(fmt::format("checkpoint '{}' holds {} particles, the case builds {}", restartFile,
+                                                 ck.rows.total, n));
+        // Every rank its own rows and its halo's, from the ranks whose blocks hold them; its owned
+        // rows are compared with what it built.
+        auto const& built = std::as_const(solver).particles();
+        std::size_t const rowsHere =
+            std::size_t(built.numOwned + (ranks.many() ? solver.ranks().halo().particles : 0));
+        auto const gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), built.gid);
+        std::vector<GlobalId> const wanted(gid.data(), gid.data() + rowsHere);
+        auto const saved = ranks.fetch(ck.particles, ck.rows, wanted);
+        std::string refused;
+        try
         {
-            // Compared on rank 0, with every rank's particles gathered there.
-            auto const built = ranks.gather(ownedOnHost(std::as_const(solver).particles()));
-            std::string refused;
-            if (ranks.root())
-                try
-                {
-                    checkSameReference(built, ck.particles, restartFile);
-                }
-                catch (std::exception const& e)
-                {
-                    refused = e.what();
-                }
-            refused = ranks.firstError(refused);
-            if (!refused.empty())
-                throw std::runtime_error(refused);
+            checkSameReference(ownedOnHost(built), saved, restartFile);
         }
-        // Every rank its own rows and its halo's (many ranks: from the file of all particles).
-        restoreFromGidOrder(ck.particles, solver.particles(),
-                            ranks.many() ? std::as_const(solver).particles().numOwned +
-                                               solver.ranks().halo().particles
-                                         : -1);
+        catch (std::exception const& e)
+        {
+            refused = e.what();
+        }
+        refused = ranks.firstError(refused);
+        if (!refused.empty())
+            throw std::runtime_error(refused);
+        restoreRows(saved, solver.particles());
+        std::vector<long> state(wanted.begin(), wanted.end());
+        std::sort(state.begin(), state.end());
+        auto const savedState = ranks.fetch(ck.solver, ck.rows, state);
         solver.restoreCounters(ck.counters);
         try
         {
-            solver.restoreState(ck.solver);
+            solver.restoreState(savedState);
         }
         catch (std::exception const& e)
         {
@@ -651,38 +657,36 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         if (ts)
             ts->flush();
     };
-    // The particles of every rank, on rank 0 in global-id order (a collective call).
-    auto gatheredParticles = [&]() { return ranks.gather(ownedOnHost(std::as_const(solver).particles())); };
+    // This rank's block of the rows of a file: the particles of every rank with global ids in it
+    // (a collective call).
+    Rows const fileRows = ranks.block(std::size_t(n));
+    auto particleBlock = [&]()
+    { return ranks.toBlock(ownedOnHost(std::as_const(solver).particles()), std::size_t(n)); };
     std::string lastCheckpoint;
     auto writeCheckpointNow = [&]()
     {
         flushTimeSeries();
         Checkpoint ck;
-        ck.particles = gatheredParticles();
+        ck.rows = fileRows;
+        ck.particles = particleBlock();
         ck.counters = solver.counters();
-        ck.solver = ranks.gather(solver.state());
+        ck.solver = ranks.toBlock(solver.state(), std::size_t(n));
         ck.extras = {{"initial_energy", e0}, {"max_energy_error", maxError}};
         ck.caseFile = fs::absolute(c.file).string();
         ck.physics = physics;
         lastCheckpoint = (fs::path(dir) / checkpointName(solver.stepCount())).string();
-        if (!ranks.root())
-            return;
-        writeCheckpoint(lastCheckpoint, ck);
-        pruneCheckpoints(dir, c.checkpoint.keep);
-    };
-    auto writeFrame = [&]()
-    {
-        auto const all = gatheredParticles();
+        writeCheckpoint(lastCheckpoint, ck, ranks);
         if (ranks.root())
-            frames.write(all, solver.stepCount(), solver.time());
+            pruneCheckpoints(dir, c.checkpoint.keep);
     };
+    auto writeFrame = [&]() { frames.write(particleBlock(), fileRows, solver.stepCount(), solver.time(), ranks); };
 
     auto index = [](double t, double interval)
     { return interval > 0.0 ? long(std::floor(t / interval)) : 0L; };
     long lastOutput = index(solver.time(), c.output.interval);
     long lastRow = index(solver.time(), c.output.timeseriesInterval);
     // Rank 0 holds the frames (a restart in place adopted them): every rank must take the same
-    // branches below, which gather.
+    // branches below, which write files collectively.
     long lastFrameStep = ranks.fromRoot(frames.frames().empty() ? -1 : frames.frames().back().step);
     long lastRowStep = solver.stepCount();
     if (restartFile.empty())

@@ -23,14 +23,16 @@ namespace fs = std::filesystem;
 namespace
 {
 // 2: solver state (pair mask, hourglass force, contact), checksums and the physics fingerprint.
-int const formatVersion = 5; // 3: per-particle work accumulators, the next step's limit; 4: pair integrity;
-                             // 5: reference rows in global-id order (the pair masks of 4 are in search order)
+int const formatVersion = 6; // 3: per-particle work accumulators, the next step's limit; 4: pair integrity;
+                             // 5: reference rows in global-id order (the pair masks of 4 are in search order);
+                             // 6: checksums unit by unit (written by every rank of a run)
 
+// The dimensions of a view's rows (after the first).
 template <class View>
-std::vector<std::size_t> viewDims(View const& v)
+std::vector<std::size_t> rowDims(View const& v)
 {
     std::vector<std::size_t> d;
-    for (unsigned r = 0; r < View::rank; ++r)
+    for (unsigned r = 1; r < View::rank; ++r)
         d.push_back(v.extent(r));
     return d;
 }
@@ -48,14 +50,6 @@ void syncFile(std::string const& path)
     ::close(fd);
 }
 
-template <class T>
-std::string checksumOf(T const* data, std::size_t count)
-{
-    Fnv1a f;
-    f.add(data, count * sizeof(T));
-    return f.hex();
-}
-
 std::size_t product(std::vector<std::size_t> const& d)
 {
     std::size_t n = 1;
@@ -64,35 +58,96 @@ std::size_t product(std::vector<std::size_t> const& d)
     return n;
 }
 
-template <class T>
-void writeChecked(Hdf5File& f, std::string const& name, T const* data,
-                  std::vector<std::size_t> const& dims)
+// Where each unit of fileUnitRows rows of a block ends, in values: rows of `width` values, or
+// rows whose values start at `start` (a pair list: start[r] .. start[r + 1]).
+std::vector<std::size_t> unitEnds(std::size_t rows, std::size_t width)
 {
-    f.write(name, data, dims);
-    f.attribute("checksum_" + name, checksumOf(data, product(dims)));
+    std::vector<std::size_t> e;
+    for (std::size_t r = fileUnitRows; r < rows + fileUnitRows; r += fileUnitRows)
+        e.push_back(std::min(r, rows) * width);
+    return e;
+}
+std::vector<std::size_t> unitEnds(std::vector<long> const& start)
+{
+    std::size_t const rows = start.size() - 1;
+    std::vector<std::size_t> e;
+    for (std::size_t r = fileUnitRows; r < rows + fileUnitRows; r += fileUnitRows)
+        e.push_back(std::size_t(start[std::min(r, rows)]));
+    return e;
+}
+
+// A dataset's checksum: FNV-1a over the FNV-1a of each unit (every rank's units, in rank order,
+// which is row order), the same on every rank.
+template <class T>
+std::string checksumOf(T const* data, std::vector<std::size_t> const& ends, RunRanks const& ranks)
+{
+    std::vector<std::uint64_t> units;
+    std::size_t from = 0;
+    for (auto to : ends)
+    {
+        Fnv1a u;
+        u.add(data + from, (to - from) * sizeof(T));
+        units.push_back(u.h);
+        from = to;
+    }
+    auto const all = ranks.onRoot(units);
+    Fnv1a f;
+    f.add(all.data(), all.size() * sizeof(std::uint64_t));
+    return ranks.fromRoot(ranks.root() ? f.hex() : std::string());
+}
+
+// This rank's rows of a dataset, with the checksum of all of them.
+template <class T>
+void writeChecked(Hdf5File& f, std::string const& name, T const* data, Rows rows, std::vector<std::size_t> const& row,
+                  std::vector<std::size_t> const& ends, RunRanks const& ranks)
+{
+    f.writeRows(name, data, rows, row);
+    f.attribute("checksum_" + name, checksumOf(data, ends, ranks));
 }
 
 template <class T>
-void readChecked(Hdf5File const& f, std::string const& name, T* data,
-                 std::vector<std::size_t> const& dims)
+void readChecked(Hdf5File const& f, std::string const& name, T* data, Rows rows, std::vector<std::size_t> const& row,
+                 std::vector<std::size_t> const& ends, RunRanks const& ranks)
 {
     if (!f.hasDataset(name))
         throw std::runtime_error("checkpoint '" + f.path() + "': no dataset '" + name + "'");
+    std::vector<std::size_t> dims{rows.total};
+    dims.insert(dims.end(), row.begin(), row.end());
     if (f.dims(name) != dims)
         throw std::runtime_error("checkpoint '" + f.path() + "': dataset '" + name +
                                  "' has the wrong shape");
-    f.read(name, data, product(dims));
-    if (checksumOf(data, product(dims)) != f.stringAttribute("checksum_" + name))
+    f.readRows(name, data, rows);
+    if (checksumOf(data, ends, ranks) != f.stringAttribute("checksum_" + name))
         throw std::runtime_error("checkpoint '" + f.path() + "': dataset '" + name +
                                  "' does not match its checksum (the file is damaged)");
 }
 
+// The pairs of a block's rows: their place in the file (the rows of lower ranks' blocks come
+// first) and where each row's pairs start.
+struct PairRows
+{
+    Rows rows;
+    std::vector<long> start;
+};
+
+PairRows pairRows(std::vector<long> const& rowLength, std::size_t rows, RunRanks const& ranks)
+{
+    PairRows p;
+    p.start.assign(rows + 1, 0);
+    for (std::size_t r = 0; r < rows; ++r)
+        p.start[r + 1] = p.start[r] + rowLength[r];
+    long const mine = p.start[rows];
+    p.rows = {std::size_t(ranks.sumBefore(mine)), std::size_t(mine), std::size_t(ranks.sum(mine))};
+    return p;
+}
+
 // The checksum of every scalar the file holds beside the datasets.
-std::string scalarChecksum(Checkpoint const& c)
+// (particles: every rank's; integrityPairs: the pair integrities in the file).
+std::string scalarChecksum(Checkpoint const& c, long particles, long integrityPairs)
 {
     Fnv1a f;
     f.add(long(c.particles.dim));
-    f.add(long(c.particles.numOwned));
+    f.add(particles);
     f.add(c.caseFile);
     f.add(c.physics);
     f.add(c.counters.time);
@@ -104,7 +159,7 @@ std::string scalarChecksum(Checkpoint const& c)
     f.add(c.counters.nextStepLimit);
     f.add(long(c.counters.nextStepParticle));
     f.add(c.solver.brokenPairs);
-    f.add(long(c.solver.pairIntegrity.size()));
+    f.add(integrityPairs);
     f.add(c.solver.frictionWork);
     f.add(long(c.solver.contactSearched));
     for (auto const& [k, v] : c.extras)
@@ -160,17 +215,22 @@ std::string checkpointName(long step)
     return fmt::format("checkpoint_{:09d}.h5", step);
 }
 
-void writeCheckpoint(std::string const& path, Checkpoint const& c)
+void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks const& ranks)
 {
+    Rows const rows = c.rows.total > 0 ? c.rows : Rows::all(std::size_t(c.particles.numOwned));
     std::string const tmp = path + ".tmp";
+    std::string error;
     try
     {
-        auto f = Hdf5File::create(tmp);
+        if (std::size_t(c.particles.numOwned) != rows.count)
+            throw std::runtime_error("the particles hold " + std::to_string(c.particles.numOwned) + " rows, not " +
+                                     std::to_string(rows.count));
+        auto f = Hdf5File::create(tmp, ranks.fileComm());
         f.attribute("format", std::string("tlsph checkpoint"));
         f.attribute("format_version", long(formatVersion));
         f.attribute("layout", std::string("rows in global-id order"));
         f.attribute("dimension", long(c.particles.dim));
-        f.attribute("particles", long(c.particles.numOwned));
+        f.attribute("particles", long(rows.total));
         f.attribute("case_file", c.caseFile);
         f.attribute("case_physics", c.physics);
         f.attribute("time", c.counters.time);
@@ -199,49 +259,74 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c)
                 // Host views are contiguous in LayoutRight: rows of 1, 3 or 9 values.
                 static_assert(std::is_same_v<typename std::decay_t<decltype(view)>::array_layout,
                                              Kokkos::LayoutRight>);
-                writeChecked(f, name, view.data(), viewDims(view));
+                auto const row = rowDims(view);
+                writeChecked(f, name, view.data(), rows, row, unitEnds(rows.count, product(row)), ranks);
             });
         std::string fields;
         for (auto const& field : c.solver.fields)
         {
-            std::size_t const n = std::size_t(c.particles.numOwned);
-            if (field.values.size() != n * std::size_t(field.components))
+            std::size_t const w = std::size_t(field.components);
+            if (field.values.size() != rows.count * w)
                 throw std::runtime_error("solver field '" + field.name + "' has the wrong size");
-            writeChecked(f, "solver_" + field.name, field.values.data(),
-                         {n, std::size_t(field.components)});
+            writeChecked(f, "solver_" + field.name, field.values.data(), rows, {w}, unitEnds(rows.count, w), ranks);
             fields += (fields.empty() ? "" : ",") + field.name;
         }
         f.attribute("solver_fields", fields);
-        f.attribute("pair_list", long(!c.solver.rowLength.empty()));
-        if (!c.solver.rowLength.empty())
+        // A rank's block may hold no rows: the pair list is there if any rank has one.
+        bool const pairList = ranks.max(int(!c.solver.rowLength.empty())) != 0;
+        bool const integrity = ranks.max(int(!c.solver.pairIntegrity.empty())) != 0;
+        f.attribute("pair_list", long(pairList));
+        long integrityPairs = 0;
+        if (pairList)
         {
-            std::vector<std::int64_t> const rows(c.solver.rowLength.begin(), c.solver.rowLength.end());
-            writeChecked(f, "pair_row_length", rows.data(), {rows.size()});
+            if (c.solver.rowLength.size() != rows.count)
+                throw std::runtime_error("the pair list has " + std::to_string(c.solver.rowLength.size()) +
+                                         " rows, not " + std::to_string(rows.count));
+            std::vector<std::int64_t> const length(c.solver.rowLength.begin(), c.solver.rowLength.end());
+            writeChecked(f, "pair_row_length", length.data(), rows, {}, unitEnds(rows.count, 1), ranks);
+            auto const pairs = pairRows(c.solver.rowLength, rows.count, ranks);
+            if (c.solver.pairMask.size() != pairs.rows.count ||
+                (integrity && c.solver.pairIntegrity.size() != pairs.rows.count))
+                throw std::runtime_error("the pair mask or integrity does not match the rows' lengths");
             std::vector<int> const mask(c.solver.pairMask.begin(), c.solver.pairMask.end());
-            writeChecked(f, "pair_mask", mask.data(), {mask.size()});
-            f.attribute("pair_integrity", long(!c.solver.pairIntegrity.empty()));
-            if (!c.solver.pairIntegrity.empty())
-                writeChecked(f, "pair_integrity", c.solver.pairIntegrity.data(), {c.solver.pairIntegrity.size()});
+            writeChecked(f, "pair_mask", mask.data(), pairs.rows, {}, unitEnds(pairs.start), ranks);
+            f.attribute("pair_integrity", long(integrity));
+            if (integrity)
+            {
+                writeChecked(f, "pair_integrity", c.solver.pairIntegrity.data(), pairs.rows, {},
+                             unitEnds(pairs.start), ranks);
+                integrityPairs = long(pairs.rows.total);
+            }
         }
-        f.attribute("checksum_scalars", scalarChecksum(c));
+        f.attribute("checksum_scalars", scalarChecksum(c, long(rows.total), integrityPairs));
         f.attribute("complete", long(1)); // written last
         f.close();
-        syncFile(tmp);
+        if (ranks.root())
+            syncFile(tmp);
     }
     catch (std::exception const& e)
     {
+        error = e.what();
+    }
+    error = ranks.firstError(error);
+    if (error.empty() && ranks.root())
+    {
+        std::error_code ec;
+        fs::rename(tmp, path, ec);
+        if (ec)
+            error = "could not rename checkpoint '" + tmp + "' to '" + path + "': " + ec.message();
+    }
+    error = ranks.firstError(error);
+    if (error.empty())
+        return;
+    if (ranks.root())
+    {
         std::error_code ignored;
         fs::remove(tmp, ignored);
-        throw std::runtime_error("could not write checkpoint '" + path + "': " + e.what());
     }
-    std::error_code ec;
-    fs::rename(tmp, path, ec);
-    if (ec)
-    {
-        fs::remove(tmp, ec);
-        throw std::runtime_error("could not rename checkpoint '" + tmp + "' to '" + path +
-                                 "': " + ec.message());
-    }
+    throw std::runtime_error(error.rfind("could not rename", 0) == 0
+                                 ? error
+                                 : "could not write checkpoint '" + path + "': " + error);
 }
 
 namespace
@@ -260,9 +345,9 @@ std::vector<std::string> splitNames(std::string const& names)
 }
 } // namespace
 
-Checkpoint readCheckpoint(std::string const& path)
+Checkpoint readCheckpoint(std::string const& path, RunRanks const& ranks)
 {
-    auto f = Hdf5File::openReadOnly(path);
+    auto f = Hdf5File::openReadOnly(path, ranks.fileComm());
     Checkpoint c;
     if (f.stringAttribute("format") != "tlsph checkpoint")
         throw std::runtime_error("'" + path + "' is not a tlsph checkpoint");
@@ -293,9 +378,17 @@ Checkpoint readCheckpoint(std::string const& path)
     c.solver.contactSearched = f.longAttribute("contact_searched") != 0;
     for (auto const& k : splitNames(f.stringAttribute("extras")))
         c.extras[k] = f.doubleAttribute("extra_" + k);
-    c.particles = HostParticles(dim, LocalIndex(n));
-    forEachParticleField(c.particles, [&](char const* name, auto& view)
-                         { readChecked(f, name, view.data(), viewDims(view)); });
+    Rows const rows = ranks.block(std::size_t(n));
+    c.rows = rows;
+    c.particles = HostParticles(dim, LocalIndex(rows.count));
+    forEachParticleField(c.particles,
+                         [&](char const* name, auto& view)
+                         {
+                             auto const row = rowDims(view);
+                             readChecked(f, name, view.data(), rows, row, unitEnds(rows.count, product(row)), ranks);
+                         });
+    for (std::size_t k = 0; k < rows.count; ++k)
+        c.solver.gid.push_back(long(rows.first + k));
     for (auto const& name : splitNames(f.stringAttribute("solver_fields")))
     {
         std::string const set = "solver_" + name;
@@ -306,26 +399,37 @@ Checkpoint readCheckpoint(std::string const& path)
         SolverState::Field field;
         field.name = name;
         field.components = int(d[1]);
-        field.values.resize(d[0] * d[1]);
-        readChecked(f, set, field.values.data(), d);
+        field.values.resize(rows.count * d[1]);
+        readChecked(f, set, field.values.data(), rows, {d[1]}, unitEnds(rows.count, d[1]), ranks);
         c.solver.fields.push_back(std::move(field));
     }
+    long integrityPairs = 0;
     if (f.longAttribute("pair_list") != 0)
     {
-        std::vector<std::int64_t> rows(static_cast<std::size_t>(n));
-        readChecked(f, "pair_row_length", rows.data(), {rows.size()});
-        c.solver.rowLength.assign(rows.begin(), rows.end());
-        auto const d = f.dims("pair_mask");
-        std::vector<int> mask(d.empty() ? 0 : d[0]);
-        readChecked(f, "pair_mask", mask.data(), {mask.size()});
+        std::vector<std::int64_t> length(rows.count);
+        readChecked(f, "pair_row_length", length.data(), rows, {}, unitEnds(rows.count, 1), ranks);
+        c.solver.rowLength.assign(length.begin(), length.end());
+        std::string bad;
+        for (std::size_t r = 0; r < rows.count && bad.empty(); ++r)
+            if (length[r] < 0)
+                bad = "checkpoint '" + path + "': particle " + std::to_string(rows.first + r) + " has " +
+                      std::to_string(length[r]) + " reference pairs (the file is damaged)";
+        bad = ranks.firstError(bad);
+        if (!bad.empty())
+            throw std::runtime_error(bad);
+        auto const pairs = pairRows(c.solver.rowLength, rows.count, ranks);
+        std::vector<int> mask(pairs.rows.count);
+        readChecked(f, "pair_mask", mask.data(), pairs.rows, {}, unitEnds(pairs.start), ranks);
         c.solver.pairMask.assign(mask.begin(), mask.end());
         if (f.longAttribute("pair_integrity") != 0)
         {
             c.solver.pairIntegrity.resize(mask.size());
-            readChecked(f, "pair_integrity", c.solver.pairIntegrity.data(), {mask.size()});
+            readChecked(f, "pair_integrity", c.solver.pairIntegrity.data(), pairs.rows, {}, unitEnds(pairs.start),
+                        ranks);
+            integrityPairs = long(pairs.rows.total);
         }
     }
-    if (scalarChecksum(c) != f.stringAttribute("checksum_scalars"))
+    if (scalarChecksum(c, n, integrityPairs) != f.stringAttribute("checksum_scalars"))
         throw std::runtime_error("checkpoint '" + path +
                                  "': its scalars (time, step, counters) do not match their "
                                  "checksum (the file is damaged)");
@@ -333,7 +437,7 @@ Checkpoint readCheckpoint(std::string const& path)
     return c;
 }
 
-std::string latestCheckpoint(std::string const& dir, std::vector<std::string>* skipped)
+std::string latestCheckpoint(std::string const& dir, std::vector<std::string>* skipped, RunRanks const& ranks)
 {
     std::vector<std::string> files;
     if (!fs::is_directory(dir))
@@ -353,7 +457,7 @@ std::string latestCheckpoint(std::string const& dir, std::vector<std::string>* s
     {
         try
         {
-            readCheckpoint(*it);
+            readCheckpoint(*it, ranks); // the same verdict on every rank
             return *it;
         }
         catch (std::exception const& e)

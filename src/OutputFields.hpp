@@ -1,7 +1,7 @@
 #pragma once
 // Every ParticleSet field by name, and host copies of a particle set with rows in global-id
-// order (row g = the particle with global id g): the layout of every tlsph HDF5 file, so that a
-// later parallel writer can write each rank's rows as a hyperslab of the same datasets.
+// order (row g = the particle with global id g): the layout of every tlsph HDF5 file, in which
+// each rank of a many-rank run writes its block of rows (RunRanks.hpp).
 #include <tlsph/ParticleSet.hpp>
 
 #include <Kokkos_Core.hpp>
@@ -79,37 +79,29 @@ HostParticles hostCopyInGidOrder(ParticleSet<MemorySpace> const& p)
     return h;
 }
 
-// Writes rows in global-id order back into a particle set (matched by its own global ids): its
-// owned rows (rows < 0), or its first `rows` rows, halo included, from a set of all particles of
-// a many-rank run (tlsph/RankParticles.hpp).
+// Writes the rows of `h` back into the first rows of a particle set, row k to row k (a restart:
+// the rows a rank holds, fetched from a checkpoint; tlsph::RunRanks::fetch). Rows past them (the
+// mirror particles of symmetry planes) keep their contents.
 template <class MemorySpace>
-void restoreFromGidOrder(HostParticles const& h, ParticleSet<MemorySpace>& p, LocalIndex rows = -1)
+void restoreRows(HostParticles const& h, ParticleSet<MemorySpace>& p)
 {
-    std::size_t const n = std::size_t(rows < 0 ? p.numOwned : rows);
+    std::size_t const n = std::size_t(h.numOwned);
     auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p.gid);
-    if (rows < 0)
-    {
-        if (h.numOwned != p.numOwned || h.dim != p.dim)
-            throw std::runtime_error("the saved state holds " + std::to_string(h.numOwned) + " particles in " +
-                                     std::to_string(h.dim) + "D, the case builds " + std::to_string(p.numOwned) +
-                                     " in " + std::to_string(p.dim) + "D");
-        Impl::checkGids(gid, n);
-    }
-    else
-        for (std::size_t k = 0; k < n; ++k)
-            if (gid(k) < 0 || gid(k) >= h.numOwned || h.dim != p.dim)
-                throw std::runtime_error("the saved state holds " + std::to_string(h.numOwned) + " particles in " +
-                                         std::to_string(h.dim) + "D, not particle " + std::to_string(gid(k)) +
-                                         " of this " + std::to_string(p.dim) + "D case");
+    if (h.dim != p.dim || n > std::size_t(p.numTotal()))
+        throw std::runtime_error("the saved state holds " + std::to_string(n) + " particles in " +
+                                 std::to_string(h.dim) + "D, the case " + std::to_string(p.numTotal()) + " in " +
+                                 std::to_string(p.dim) + "D");
+    for (std::size_t k = 0; k < n; ++k)
+        if (gid(k) != h.gid(k))
+            throw std::runtime_error("the saved row " + std::to_string(k) + " is particle " + std::to_string(h.gid(k)) +
+                                     ", not " + std::to_string(gid(k)));
     auto src = h;
     forEachParticleFieldPair(p, src,
                              [&](char const*, auto& view, auto& saved)
                              {
-                                 // A copy, so that rows past the restored ones (the mirror
-                                 // particles of symmetry planes) keep their contents.
                                  auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), view);
                                  for (std::size_t k = 0; k < n; ++k)
-                                     Impl::copyRow(m, k, saved, std::size_t(gid(k)));
+                                     Impl::copyRow(m, k, saved, k);
                                  Kokkos::deep_copy(view, m);
                              });
 }

@@ -59,9 +59,73 @@ hid_t fileType<std::int64_t>()
     return H5T_STD_I64LE;
 }
 
+std::size_t product(std::vector<std::size_t> const& d, std::size_t from = 0)
+{
+    std::size_t n = 1;
+    for (std::size_t k = from; k < d.size(); ++k)
+        n *= d[k];
+    return n;
+}
+
+// A transfer property list: collective MPI-IO on a communicator's file, the default on one process.
+struct Transfer
+{
+    hid_t id = H5P_DEFAULT;
+    explicit Transfer(bool parallel)
+    {
+#ifdef TLSPH_HAVE_MPI
+        if (parallel)
+        {
+            id = H5Pcreate(H5P_DATASET_XFER);
+            H5Pset_dxpl_mpio(id, H5FD_MPIO_COLLECTIVE);
+        }
+#else
+        (void)parallel;
+#endif
+    }
+    ~Transfer()
+    {
+        if (id != H5P_DEFAULT)
+            H5Pclose(id);
+    }
+    Transfer(Transfer const&) = delete;
+    Transfer& operator=(Transfer const&) = delete;
+};
+
+// The file space of a dataset with this process's rows selected, and the matching memory space.
+struct Selection
+{
+    hid_t file = -1, memory = -1;
+    Selection(hid_t space, Rows rows, std::vector<std::size_t> const& dims) : file(space)
+    {
+        std::vector<hsize_t> start(dims.size(), 0), count(dims.begin(), dims.end());
+        if (!dims.empty())
+        {
+            start[0] = rows.first;
+            count[0] = rows.count;
+        }
+        if (rows.count > 0 || dims.empty())
+        {
+            if (!dims.empty())
+                H5Sselect_hyperslab(file, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr);
+            memory = H5Screate_simple(int(count.size()), count.data(), nullptr);
+        }
+        else
+        {
+            // No rows here: this process still takes part in the collective transfer.
+            H5Sselect_none(file);
+            memory = H5Scopy(file);
+            H5Sselect_none(memory);
+        }
+    }
+    ~Selection() { H5Sclose(memory); }
+    Selection(Selection const&) = delete;
+    Selection& operator=(Selection const&) = delete;
+};
+
 template <class T>
-void writeData(hid_t file, std::string const& path, std::string const& name, T const* data,
-               std::vector<std::size_t> const& dims)
+void writeData(hid_t file, bool parallel, std::string const& path, std::string const& name, T const* data,
+               Rows rows, std::vector<std::size_t> const& dims)
 {
     std::vector<hsize_t> d(dims.begin(), dims.end());
     hid_t const space = H5Screate_simple(int(d.size()), d.data(), nullptr);
@@ -70,11 +134,13 @@ void writeData(hid_t file, std::string const& path, std::string const& name, T c
     herr_t status = set < 0 ? -1 : 0;
     if (set >= 0)
     {
-        std::size_t n = 1;
-        for (auto x : dims)
-            n *= x;
-        if (n > 0)
-            status = H5Dwrite(set, memType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+        if (product(dims) > 0) // the same on every rank: an empty dataset is not transferred
+        {
+            Selection const sel(space, rows, dims);
+            Transfer const xfer(parallel);
+            T const dummy{};
+            status = H5Dwrite(set, memType<T>(), sel.memory, sel.file, xfer.id, data ? data : &dummy);
+        }
         H5Dclose(set);
     }
     H5Sclose(space);
@@ -83,20 +149,24 @@ void writeData(hid_t file, std::string const& path, std::string const& name, T c
 }
 
 template <class T>
-void readData(hid_t file, std::string const& path, std::string const& name, T* data,
-              std::size_t count, std::vector<std::size_t> const& dims)
+void readData(hid_t file, bool parallel, std::string const& path, std::string const& name, T* data, Rows rows,
+              std::vector<std::size_t> const& dims)
 {
-    std::size_t n = 1;
-    for (auto x : dims)
-        n *= x;
-    if (n != count)
-        fail(path, "dataset '" + name + "' holds " + std::to_string(n) + " values, expected " +
-                       std::to_string(count));
     hid_t const set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
     if (set < 0)
         fail(path, "no dataset '" + name + "'");
-    herr_t const status =
-        n > 0 ? H5Dread(set, memType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
+    herr_t status = 0;
+    if (product(dims) > 0)
+    {
+        hid_t const space = H5Dget_space(set);
+        {
+            Selection const sel(space, rows, dims);
+            Transfer const xfer(parallel);
+            T dummy{};
+            status = H5Dread(set, memType<T>(), sel.memory, sel.file, xfer.id, data ? data : &dummy);
+        }
+        H5Sclose(space);
+    }
     H5Dclose(set);
     if (status < 0)
         fail(path, "could not read dataset '" + name + "' (truncated or damaged file?)");
@@ -130,25 +200,66 @@ T readAttr(hid_t file, std::string const& path, std::string const& name)
 }
 } // namespace
 
-Hdf5File Hdf5File::create(std::string const& path)
+namespace
+{
+// The file access list: MPI-IO on a communicator (metadata read by one rank and broadcast,
+// written collectively), the default driver on one process.
+struct Access
+{
+    hid_t id = H5P_DEFAULT;
+    int rank = 0;
+    explicit Access(FileComm comm)
+    {
+#ifdef TLSPH_HAVE_MPI
+        if (comm != MPI_COMM_NULL)
+        {
+            MPI_Comm_rank(comm, &rank);
+            id = H5Pcreate(H5P_FILE_ACCESS);
+            H5Pset_fapl_mpio(id, comm, MPI_INFO_NULL);
+            H5Pset_all_coll_metadata_ops(id, true);
+            H5Pset_coll_metadata_write(id, true);
+        }
+#else
+        (void)comm;
+#endif
+    }
+    ~Access()
+    {
+        if (id != H5P_DEFAULT)
+            H5Pclose(id);
+    }
+    Access(Access const&) = delete;
+    Access& operator=(Access const&) = delete;
+    bool parallel() const { return id != H5P_DEFAULT; }
+};
+} // namespace
+
+Hdf5File Hdf5File::create(std::string const& path, FileComm comm)
 {
     silence();
-    hid_t const id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    Access const access(comm);
+    hid_t const id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id);
     if (id < 0)
         fail(path, "could not create the file");
-    return Hdf5File(id, path);
+    Hdf5File f(id, path, access.parallel());
+    f.rank_ = access.rank;
+    return f;
 }
 
-Hdf5File Hdf5File::openReadOnly(std::string const& path)
+Hdf5File Hdf5File::openReadOnly(std::string const& path, FileComm comm)
 {
     silence();
-    hid_t const id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    Access const access(comm);
+    hid_t const id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.id);
     if (id < 0)
         fail(path, "could not open the file (missing, truncated or not HDF5)");
-    return Hdf5File(id, path);
+    Hdf5File f(id, path, access.parallel());
+    f.rank_ = access.rank;
+    return f;
 }
 
-Hdf5File::Hdf5File(Hdf5File&& o) noexcept : id_(o.id_), path_(std::move(o.path_))
+Hdf5File::Hdf5File(Hdf5File&& o) noexcept
+    : id_(o.id_), parallel_(o.parallel_), rank_(o.rank_), path_(std::move(o.path_))
 {
     o.id_ = -1;
 }
@@ -170,19 +281,47 @@ void Hdf5File::close()
         fail(path_, "could not flush and close the file");
 }
 
-void Hdf5File::write(std::string const& name, double const* data,
-                     std::vector<std::size_t> const& dims)
+namespace
 {
-    writeData(hid_t(id_), path_, name, data, dims);
+// The whole dataset from rank 0 (every rank of a communicator takes part).
+Rows wholeFromRoot(std::vector<std::size_t> const& dims, int rank)
+{
+    std::size_t const n = dims.empty() ? 1 : dims[0];
+    return {0, rank == 0 ? n : 0, n};
+}
+
+std::vector<std::size_t> rowsShape(Rows rows, std::vector<std::size_t> const& row)
+{
+    std::vector<std::size_t> d{rows.total};
+    d.insert(d.end(), row.begin(), row.end());
+    return d;
+}
+} // namespace
+
+void Hdf5File::write(std::string const& name, double const* data, std::vector<std::size_t> const& dims)
+{
+    writeData(hid_t(id_), parallel_, path_, name, data, wholeFromRoot(dims, rank_), dims);
 }
 void Hdf5File::write(std::string const& name, int const* data, std::vector<std::size_t> const& dims)
 {
-    writeData(hid_t(id_), path_, name, data, dims);
+    writeData(hid_t(id_), parallel_, path_, name, data, wholeFromRoot(dims, rank_), dims);
 }
-void Hdf5File::write(std::string const& name, std::int64_t const* data,
-                     std::vector<std::size_t> const& dims)
+void Hdf5File::write(std::string const& name, std::int64_t const* data, std::vector<std::size_t> const& dims)
 {
-    writeData(hid_t(id_), path_, name, data, dims);
+    writeData(hid_t(id_), parallel_, path_, name, data, wholeFromRoot(dims, rank_), dims);
+}
+void Hdf5File::writeRows(std::string const& name, double const* data, Rows rows, std::vector<std::size_t> const& row)
+{
+    writeData(hid_t(id_), parallel_, path_, name, data, rows, rowsShape(rows, row));
+}
+void Hdf5File::writeRows(std::string const& name, int const* data, Rows rows, std::vector<std::size_t> const& row)
+{
+    writeData(hid_t(id_), parallel_, path_, name, data, rows, rowsShape(rows, row));
+}
+void Hdf5File::writeRows(std::string const& name, std::int64_t const* data, Rows rows,
+                         std::vector<std::size_t> const& row)
+{
+    writeData(hid_t(id_), parallel_, path_, name, data, rows, rowsShape(rows, row));
 }
 void Hdf5File::attribute(std::string const& name, double value)
 {
@@ -229,17 +368,58 @@ std::vector<std::size_t> Hdf5File::dims(std::string const& name) const
     return std::vector<std::size_t>(d.begin(), d.end());
 }
 
+namespace
+{
+// Every row of the dataset, checked against the count the caller expects.
+Rows wholeOf(std::string const& path, std::string const& name, std::vector<std::size_t> const& dims,
+             std::size_t count)
+{
+    if (product(dims) != count)
+        fail(path, "dataset '" + name + "' holds " + std::to_string(product(dims)) + " values, expected " +
+                       std::to_string(count));
+    return Rows::all(dims.empty() ? 1 : dims[0]);
+}
+
+void checkRows(std::string const& path, std::string const& name, std::vector<std::size_t> const& dims, Rows rows)
+{
+    if (dims.empty() || dims[0] != rows.total || rows.first + rows.count > rows.total)
+        fail(path, "dataset '" + name + "' holds " + std::to_string(dims.empty() ? 0 : dims[0]) +
+                       " rows, expected " + std::to_string(rows.total));
+}
+} // namespace
+
 void Hdf5File::read(std::string const& name, double* data, std::size_t count) const
 {
-    readData(hid_t(id_), path_, name, data, count, dims(name));
+    auto const d = dims(name);
+    readData(hid_t(id_), parallel_, path_, name, data, wholeOf(path_, name, d, count), d);
 }
 void Hdf5File::read(std::string const& name, int* data, std::size_t count) const
 {
-    readData(hid_t(id_), path_, name, data, count, dims(name));
+    auto const d = dims(name);
+    readData(hid_t(id_), parallel_, path_, name, data, wholeOf(path_, name, d, count), d);
 }
 void Hdf5File::read(std::string const& name, std::int64_t* data, std::size_t count) const
 {
-    readData(hid_t(id_), path_, name, data, count, dims(name));
+    auto const d = dims(name);
+    readData(hid_t(id_), parallel_, path_, name, data, wholeOf(path_, name, d, count), d);
+}
+void Hdf5File::readRows(std::string const& name, double* data, Rows rows) const
+{
+    auto const d = dims(name);
+    checkRows(path_, name, d, rows);
+    readData(hid_t(id_), parallel_, path_, name, data, rows, d);
+}
+void Hdf5File::readRows(std::string const& name, int* data, Rows rows) const
+{
+    auto const d = dims(name);
+    checkRows(path_, name, d, rows);
+    readData(hid_t(id_), parallel_, path_, name, data, rows, d);
+}
+void Hdf5File::readRows(std::string const& name, std::int64_t* data, Rows rows) const
+{
+    auto const d = dims(name);
+    checkRows(path_, name, d, rows);
+    readData(hid_t(id_), parallel_, path_, name, data, rows, d);
 }
 double Hdf5File::doubleAttribute(std::string const& name) const
 {

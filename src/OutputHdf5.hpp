@@ -1,17 +1,43 @@
 #pragma once
-// A small wrapper over the HDF5 C API (serial libhdf5 1.10): datasets of doubles, ints and
-// 64-bit ids with up to three dimensions, scalar attributes on the file. hdf5.h stays in the .cpp.
+// A small wrapper over the HDF5 C API (libhdf5 1.10): datasets of doubles, ints and 64-bit ids
+// with up to three dimensions, scalar attributes on the file. hdf5.h stays in the .cpp.
+//
+// Opened by one process, or by every rank of an MPI communicator (parallel HDF5 over MPI-IO):
+// then every rank makes every call, with the same names, shapes and attribute values (HDF5's
+// metadata calls are collective), and each rank writes or reads its own rows of a dataset
+// (`Rows`) in one collective transfer.
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#ifdef TLSPH_HAVE_MPI
+#include <mpi.h>
+#endif
+
 namespace tlsph
 {
+#ifdef TLSPH_HAVE_MPI
+using FileComm = MPI_Comm; // MPI_COMM_NULL: one process
+inline FileComm const oneProcess = MPI_COMM_NULL;
+#else
+using FileComm = int;
+inline FileComm const oneProcess = 0;
+#endif
+
+// The rows [first, first + count) of a dataset of `total` rows: one process's share.
+struct Rows
+{
+    std::size_t first = 0;
+    std::size_t count = 0;
+    std::size_t total = 0;
+    static Rows all(std::size_t n) { return {0, n, n}; }
+};
+
 class Hdf5File
 {
   public:
-    static Hdf5File create(std::string const& path); // truncates
-    static Hdf5File openReadOnly(std::string const& path);
+    static Hdf5File create(std::string const& path, FileComm comm = oneProcess); // truncates
+    static Hdf5File openReadOnly(std::string const& path, FileComm comm = oneProcess);
     Hdf5File(Hdf5File&& o) noexcept;
     Hdf5File& operator=(Hdf5File&&) = delete;
     Hdf5File(Hdf5File const&) = delete;
@@ -20,10 +46,17 @@ class Hdf5File
 
     std::string const& path() const { return path_; }
 
+    // The whole dataset (written by rank 0 of a communicator; the others pass their copy).
     void write(std::string const& name, double const* data, std::vector<std::size_t> const& dims);
     void write(std::string const& name, int const* data, std::vector<std::size_t> const& dims);
     void write(std::string const& name, std::int64_t const* data,
                std::vector<std::size_t> const& dims);
+    // A dataset of rows.total rows of `row` values each (row: the dimensions after the first);
+    // this process writes `data`, its rows.count rows.
+    void writeRows(std::string const& name, double const* data, Rows rows, std::vector<std::size_t> const& row = {});
+    void writeRows(std::string const& name, int const* data, Rows rows, std::vector<std::size_t> const& row = {});
+    void writeRows(std::string const& name, std::int64_t const* data, Rows rows,
+                   std::vector<std::size_t> const& row = {});
     void attribute(std::string const& name, double value);
     void attribute(std::string const& name, long value);
     void attribute(std::string const& name, std::string const& value);
@@ -33,13 +66,21 @@ class Hdf5File
     void read(std::string const& name, double* data, std::size_t count) const;
     void read(std::string const& name, int* data, std::size_t count) const;
     void read(std::string const& name, std::int64_t* data, std::size_t count) const;
+    // This process's rows of a dataset of rows.total rows (rows.count x values per row).
+    void readRows(std::string const& name, double* data, Rows rows) const;
+    void readRows(std::string const& name, int* data, Rows rows) const;
+    void readRows(std::string const& name, std::int64_t* data, Rows rows) const;
     double doubleAttribute(std::string const& name) const;
     long longAttribute(std::string const& name) const;
     std::string stringAttribute(std::string const& name) const;
 
   private:
-    Hdf5File(long long id, std::string path) : id_(id), path_(std::move(path)) {}
+    Hdf5File(long long id, std::string path, bool parallel) : id_(id), parallel_(parallel), path_(std::move(path))
+    {
+    }
     long long id_ = -1;
+    bool parallel_ = false;
+    int rank_ = 0;
     std::string path_;
 };
 } // namespace tlsph

@@ -48,17 +48,16 @@ std::vector<double> scalar(HostParticles::V::Scalar const& v, std::size_t n)
     return std::vector<double>(v.data(), v.data() + n);
 }
 
-void writeField(Hdf5File& f, HostParticles const& p, std::string const& name)
+void writeField(Hdf5File& f, HostParticles const& p, Rows rows, std::string const& name)
 {
     std::size_t const n = std::size_t(p.numOwned);
     auto const s = shapeOf(name);
-    std::vector<std::size_t> dims = s.components == 1
-                                        ? std::vector<std::size_t>{n}
-                                        : std::vector<std::size_t>{n, std::size_t(s.components)};
+    std::vector<std::size_t> const row =
+        s.components == 1 ? std::vector<std::size_t>{} : std::vector<std::size_t>{std::size_t(s.components)};
     if (s.integer)
     {
         auto const& v = name == "failed" ? p.failed : p.constraint;
-        f.write(name, v.data(), dims);
+        f.writeRows(name, v.data(), rows, row);
         return;
     }
     std::vector<double> data;
@@ -112,7 +111,7 @@ void writeField(Hdf5File& f, HostParticles const& p, std::string const& name)
     }
     else
         throw std::runtime_error("unknown output field '" + name + "'");
-    f.write(name, data.data(), dims);
+    f.writeRows(name, data.data(), rows, row);
 }
 } // namespace
 
@@ -123,35 +122,59 @@ ParticleOutput::ParticleOutput(std::string directory, std::vector<std::string> f
 
 void ParticleOutput::write(HostParticles const& p, long step, double time)
 {
+    write(p, Rows::all(std::size_t(p.numOwned)), step, time, RunRanks(true));
+}
+
+void ParticleOutput::write(HostParticles const& block, Rows rows, long step, double time, RunRanks const& ranks)
+{
     std::string const name = fmt::format("particles_{:09d}.h5", step);
     std::string const path = (fs::path(dir_) / name).string();
-    numParticles_ = p.numOwned;
+    numParticles_ = long(rows.total);
     // Written under a temporary name and renamed when complete: a frame with its final name is
     // always whole, whatever stopped the write.
+    std::string error;
     try
     {
-        auto f = Hdf5File::create(path + ".tmp");
+        auto f = Hdf5File::create(path + ".tmp", ranks.fileComm());
         f.attribute("time", time);
         f.attribute("step", step);
-        f.attribute("dimension", long(p.dim));
+        f.attribute("dimension", long(block.dim));
         f.attribute("layout", std::string("rows in global-id order"));
-        std::size_t const n = std::size_t(p.numOwned);
-        f.write("gid", p.gid.data(), {n});
-        f.write("body", p.body.data(), {n});
-        f.write("x", p.x.data(), {n, 3});
+        f.writeRows("gid", block.gid.data(), rows);
+        f.writeRows("body", block.body.data(), rows);
+        f.writeRows("x", block.x.data(), rows, {3});
         for (auto const& field : fields_)
-            writeField(f, p, field);
+            writeField(f, block, rows, field);
         f.close();
     }
     catch (std::exception const& e)
     {
-        std::error_code ignored;
-        fs::remove(path + ".tmp", ignored);
-        throw IoError("could not write particle frame '" + path + "': " + e.what());
+        error = e.what();
     }
-    commitFile(path + ".tmp", path);
-    frames_.push_back({step, time, name});
-    writeIndex();
+    error = ranks.firstError(error);
+    if (!error.empty())
+    {
+        if (ranks.root())
+        {
+            std::error_code ignored;
+            fs::remove(path + ".tmp", ignored);
+        }
+        throw IoError("could not write particle frame '" + path + "': " + error);
+    }
+    if (ranks.root())
+        try
+        {
+            commitFile(path + ".tmp", path);
+            frames_.push_back({step, time, name});
+            writeIndex();
+        }
+        catch (std::exception const& e)
+        {
+            error = e.what();
+        }
+    error = ranks.firstError(error);
+    if (!error.empty())
+        throw IoError(error);
 }
 
 void ParticleOutput::adoptExisting(long step)

@@ -2,7 +2,10 @@
 // Particle fields per output step: one HDF5 file per step (attributes time and step; datasets
 // named by field, rows in global-id order, `gid` written beside them) and an XDMF index,
 // particles.xdmf, that ParaView opens directly (a temporal collection of polyvertex grids).
+// On many ranks every rank writes its block of the rows (RunRanks::block) of each frame through
+// parallel HDF5, and rank 0 the index.
 #include "OutputFields.hpp"
+#include "RunRanks.hpp"
 
 #include <string>
 #include <vector>
@@ -21,9 +24,12 @@ class ParticleOutput
   public:
     ParticleOutput(std::string directory, std::vector<std::string> fields);
 
-    // Writes particles_<step>.h5 and rewrites particles.xdmf.
+    // Writes particles_<step>.h5 and rewrites particles.xdmf: every row, from one process.
     void write(HostParticles const& p, long step, double time);
-    // Restart in the same folder: keeps the frames up to `step`, deletes later ones.
+    // The same from every rank (collective), each with its block `rows` (`block`: those rows).
+    void write(HostParticles const& block, Rows rows, long step, double time, RunRanks const& ranks);
+    // Restart in the same folder: keeps the frames up to `step`, deletes later ones (rank 0's
+    // work on many ranks: the list of frames is rank 0's).
     void adoptExisting(long step);
     std::vector<ParticleFrame> const& frames() const { return frames_; }
 

@@ -82,131 +82,453 @@ std::string RunRanks::firstError(std::string const& mine) const
 #endif
 }
 
+FileComm RunRanks::fileComm() const
+{
 #ifdef TLSPH_HAVE_MPI
+    return many() ? comm_ : MPI_COMM_NULL;
+#else
+    return oneProcess;
+#endif
+}
+
+std::string RunRanks::fromRoot(std::string const& v) const
+{
+#ifdef TLSPH_HAVE_MPI
+    if (!many())
+        return v;
+    long const length = fromRoot(long(v.size()));
+    std::string out = root() ? v : std::string(std::size_t(length), ' ');
+    MPI_Bcast(out.data(), int(length), MPI_CHAR, 0, comm_);
+    return out;
+#else
+    return v;
+#endif
+}
+
+long RunRanks::sumBefore(long v) const
+{
+    long out = 0;
+#ifdef TLSPH_HAVE_MPI
+    if (many())
+        MPI_Exscan(&v, &out, 1, MPI_LONG, MPI_SUM, comm_);
+#endif
+    (void)v;
+    return rank_ == 0 ? 0 : out; // MPI_Exscan leaves rank 0's undefined
+}
+
+Rows RunRanks::block(std::size_t total) const
+{
+    std::size_t const units = (total + fileUnitRows - 1) / fileUnitRows;
+    std::size_t const p = std::size_t(size_), r = std::size_t(rank_);
+    std::size_t const first = std::min(total, units * r / p * fileUnitRows);
+    std::size_t const last = std::min(total, units * (r + 1) / p * fileUnitRows);
+    return {first, last - first, total};
+}
+
 namespace
 {
-// Every rank's values on rank 0, rank by rank (counts: how many each rank sent).
-template <class T>
-std::vector<T> gatherOnRoot(std::vector<T> const& mine, MPI_Comm comm, int size, int rank, std::vector<long>* counts = nullptr)
+// Values per row of a host view (rows of 1, 3 or 9: LayoutRight, contiguous).
+template <class View>
+std::size_t rowWidth(View const& v)
 {
-    long const bytes = long(mine.size() * sizeof(T));
+    std::size_t w = 1;
+    for (unsigned r = 1; r < unsigned(View::rank); ++r)
+        w *= v.extent(r);
+    return w;
+}
+
+#ifdef TLSPH_HAVE_MPI
+// The first row of every rank's block (and the total after the last).
+std::vector<std::size_t> blockFirsts(std::size_t total, int size)
+{
+    std::size_t const units = (total + fileUnitRows - 1) / fileUnitRows;
+    std::vector<std::size_t> f(std::size_t(size) + 1);
+    for (std::size_t r = 0; r <= std::size_t(size); ++r)
+        f[r] = std::min(total, units * r / std::size_t(size) * fileUnitRows);
+    return f;
+}
+
+int blockOwner(std::vector<std::size_t> const& firsts, std::size_t g)
+{
+    return int(std::upper_bound(firsts.begin(), firsts.end(), g) - firsts.begin()) - 1;
+}
+
+// Sends `values`, grouped by destination (count[r] of them to rank r), and returns what every
+// rank sent here, source by source (their counts in `received`).
+template <class T>
+std::vector<T> exchangeAll(std::vector<T> const& values, std::vector<long> const& count, MPI_Comm comm,
+                           std::vector<long>* received = nullptr)
+{
+    int const size = int(count.size());
+    std::vector<long> from(count.size());
+    MPI_Alltoall(count.data(), 1, MPI_LONG, from.data(), 1, MPI_LONG, comm);
+    std::vector<int> sc(count.size()), so(count.size()), rc(count.size()), ro(count.size());
+    long const limit = long(std::numeric_limits<int>::max()) / long(sizeof(T));
+    long s = 0, r = 0;
+    for (int k = 0; k < size; ++k)
+    {
+        sc[k] = int(count[k] * long(sizeof(T)));
+        so[k] = int(s * long(sizeof(T)));
+        rc[k] = int(from[k] * long(sizeof(T)));
+        ro[k] = int(r * long(sizeof(T)));
+        s += count[k];
+        r += from[k];
+        if (s > limit || r > limit)
+            throw std::runtime_error("tlsph: more than 2 GiB of one field moved between ranks at once");
+    }
+    std::vector<T> out(std::size_t(r) + 1); // + 1: a valid buffer when nothing comes
+    MPI_Alltoallv(values.empty() ? out.data() : values.data(), sc.data(), so.data(), MPI_BYTE, out.data(), rc.data(),
+                  ro.data(), MPI_BYTE, comm);
+    out.pop_back();
+    if (received)
+        *received = from;
+    return out;
+}
+
+// Rows of `width` values: row at[k] of `to` = row k of `from`.
+template <class T>
+void placeRows(T* to, std::vector<T> const& from, std::vector<std::size_t> const& at, std::size_t width)
+{
+    for (std::size_t k = 0; k < at.size(); ++k)
+        std::memcpy(to + at[k] * width, from.data() + k * width, width * sizeof(T));
+}
+
+// Rows of `width` values picked from `from`: row k = from's row rows[k].
+template <class T>
+std::vector<T> pickRows(T const* from, std::vector<std::size_t> const& rows, std::size_t width)
+{
+    std::vector<T> out(rows.size() * width);
+    for (std::size_t k = 0; k < rows.size(); ++k)
+        std::memcpy(out.data() + k * width, from + rows[k] * width, width * sizeof(T));
+    return out;
+}
+
+template <class T>
+std::vector<long> times(std::vector<long> c, T w)
+{
+    for (auto& x : c)
+        x *= long(w);
+    return c;
+}
+
+// Every rank's values on rank 0, rank after rank.
+template <class T>
+std::vector<T> gatherOnRoot(std::vector<T> const& mine, MPI_Comm comm, int size, int rank)
+{
+    long const n = long(mine.size());
     std::vector<long> all(std::size_t(size), 0);
-    MPI_Gather(&bytes, 1, MPI_LONG, all.data(), 1, MPI_LONG, 0, comm);
-    std::vector<int> sizes(static_cast<std::size_t>(size)), offsets(static_cast<std::size_t>(size), 0);
+    MPI_Gather(&n, 1, MPI_LONG, all.data(), 1, MPI_LONG, 0, comm);
+    std::vector<int> counts(all.size(), 0), offsets(all.size(), 0);
     long total = 0;
     for (int r = 0; r < size; ++r)
     {
-        if (all[std::size_t(r)] > long(std::numeric_limits<int>::max()) || total > long(std::numeric_limits<int>::max()))
-            throw std::runtime_error("tlsph: more than 2 GiB of one field gathered on rank 0 (use fewer particles per "
-                                     "file or the parallel HDF5 writer)");
-        sizes[std::size_t(r)] = int(all[std::size_t(r)]);
-        offsets[std::size_t(r)] = int(total);
+        counts[std::size_t(r)] = int(all[std::size_t(r)] * long(sizeof(T)));
+        offsets[std::size_t(r)] = int(total * long(sizeof(T)));
         total += all[std::size_t(r)];
     }
-    std::vector<T> out(rank == 0 ? std::size_t(total) / sizeof(T) : 0);
-    MPI_Gatherv(mine.data(), int(bytes), MPI_BYTE, out.data(), sizes.data(), offsets.data(), MPI_BYTE, 0, comm);
-    if (counts)
-    {
-        counts->resize(std::size_t(size));
-        for (int r = 0; r < size; ++r)
-            (*counts)[std::size_t(r)] = all[std::size_t(r)] / long(sizeof(T));
-    }
+    std::vector<T> out(rank == 0 ? std::size_t(total) + 1 : 1);
+    MPI_Gatherv(mine.empty() ? out.data() : mine.data(), int(n * long(sizeof(T))), MPI_BYTE, out.data(),
+                counts.data(), offsets.data(), MPI_BYTE, 0, comm);
+    out.pop_back();
     return out;
 }
-} // namespace
 #endif
+} // namespace
 
-HostParticles RunRanks::gather(HostParticles const& owned) const
+std::vector<std::uint64_t> RunRanks::onRoot(std::vector<std::uint64_t> const& mine) const
+{
+#ifdef TLSPH_HAVE_MPI
+    if (many())
+        return gatherOnRoot(mine, comm_, size_, rank_);
+#endif
+    return mine;
+}
+
+HostParticles RunRanks::toBlock(HostParticles const& owned, std::size_t total) const
 {
 #ifdef TLSPH_HAVE_MPI
     if (!many())
 #endif
+    {
+        if (std::size_t(owned.numOwned) != total)
+            throw std::runtime_error("tlsph: " + std::to_string(owned.numOwned) + " particles, expected " +
+                                     std::to_string(total));
         return hostCopyInGidOrder(owned); // one rank: its rows in global-id order
+    }
 #ifdef TLSPH_HAVE_MPI
-    std::vector<GlobalId> gid(owned.gid.data(), owned.gid.data() + owned.numOwned);
-    auto const allGid = gatherOnRoot(gid, comm_, size_, rank_);
-    HostParticles out(owned.dim, root() ? LocalIndex(allGid.size()) : 0);
-    if (root())
-        Impl::checkGids(Kokkos::View<GlobalId const*, Kokkos::HostSpace, Kokkos::MemoryUnmanaged>(allGid.data(), allGid.size()),
-                        allGid.size());
+    Rows const mine = block(total);
+    auto const firsts = blockFirsts(total, size_);
+    std::size_t const n = std::size_t(owned.numOwned);
+    std::vector<std::size_t> order(n);
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return owned.gid(a) < owned.gid(b); });
+    std::vector<GlobalId> gid(n);
+    std::vector<long> count(std::size_t(size_), 0);
+    std::string bad;
+    for (std::size_t k = 0; k < n; ++k)
+    {
+        gid[k] = owned.gid(order[k]);
+        if (gid[k] < 0 || std::size_t(gid[k]) >= total)
+            bad = "particle global id " + std::to_string(gid[k]) + " is not in 0 .. " + std::to_string(total - 1);
+        else
+            ++count[std::size_t(blockOwner(firsts, std::size_t(gid[k])))];
+    }
+    bad = firstError(bad);
+    if (!bad.empty())
+        throw std::runtime_error("tlsph: " + bad);
+    auto const got = exchangeAll(gid, count, comm_);
+    std::vector<std::size_t> at(got.size());
+    std::vector<char> seen(mine.count, 0);
+    for (std::size_t k = 0; k < got.size() && bad.empty(); ++k)
+    {
+        std::size_t const g = std::size_t(got[k]);
+        if (g < mine.first || g >= mine.first + mine.count || seen[g - mine.first])
+            bad = "particle global id " + std::to_string(g) + " is on two ranks";
+        else
+            seen[g - mine.first] = 1;
+        at[k] = g - mine.first;
+    }
+    if (bad.empty() && got.size() != mine.count)
+        bad = "rank " + std::to_string(rank_) + " received " + std::to_string(got.size()) + " of the " +
+              std::to_string(mine.count) + " particles of its block";
+    bad = firstError(bad);
+    if (!bad.empty())
+        throw std::runtime_error("tlsph: the ranks' particles are not 0 .. n - 1 once each: " + bad);
+    HostParticles out(owned.dim, LocalIndex(mine.count));
     auto src = owned;
     forEachParticleFieldPair(out, src,
                              [&](char const*, auto& to, auto& from)
                              {
-                                 using T = typename std::decay_t<decltype(from)>::non_const_value_type;
-                                 using View = std::decay_t<decltype(from)>;
-                                 std::size_t row = 1; // values per particle (static extents)
-                                 for (int r = 1; r < int(View::rank); ++r)
-                                     row *= from.extent(r);
-                                 std::vector<T> mine(from.data(), from.data() + from.span());
-                                 auto const all = gatherOnRoot(mine, comm_, size_, rank_);
-                                 if (!root())
-                                     return;
-                                 for (std::size_t k = 0; k < allGid.size(); ++k)
-                                     std::memcpy(to.data() + std::size_t(allGid[k]) * row, all.data() + k * row,
-                                                 row * sizeof(T));
+                                 std::size_t const w = rowWidth(from);
+                                 auto const recv = exchangeAll(pickRows(from.data(), order, w), times(count, w), comm_);
+                                 placeRows(to.data(), recv, at, w);
                              });
     return out;
 #endif
 }
 
-SolverState RunRanks::gather(SolverState const& mine) const
+SolverState RunRanks::toBlock(SolverState const& mine, std::size_t total) const
 {
 #ifdef TLSPH_HAVE_MPI
     if (!many())
 #endif
-        return mine;
+        return mine; // tlsph::Solver::state: every row, in global-id order
 #ifdef TLSPH_HAVE_MPI
+    Rows const rows = block(total);
+    auto const firsts = blockFirsts(total, size_);
+    std::size_t const n = mine.gid.size();
+    std::vector<long> count(std::size_t(size_), 0), pairs(std::size_t(size_), 0);
+    bool const hasPairs = max(int(!mine.rowLength.empty())) != 0; // a rank may own no rows
+    bool const hasIntegrity = max(int(!mine.pairIntegrity.empty())) != 0;
+    for (std::size_t k = 0; k < n; ++k) // ascending: grouped by owner
+    {
+        int const r = blockOwner(firsts, std::size_t(mine.gid[k]));
+        ++count[std::size_t(r)];
+        if (hasPairs)
+            pairs[std::size_t(r)] += mine.rowLength[k];
+    }
     SolverState out;
     out.brokenPairs = mine.brokenPairs; // global already (tlsph::Solver::brokenPairs)
     out.frictionWork = mine.frictionWork;
     out.contactSearched = mine.contactSearched;
-    std::vector<long> rowsPerRank;
-    auto const gid = gatherOnRoot(mine.gid, comm_, size_, rank_, &rowsPerRank);
-    std::size_t const n = gid.size();
-    // Position of each gathered row in global-id order.
-    std::vector<std::size_t> rowOfGid(n);
-    for (std::size_t k = 0; k < n; ++k)
-        rowOfGid[std::size_t(gid[k])] = k;
+    auto const got = exchangeAll(mine.gid, count, comm_);
+    std::vector<std::size_t> at(got.size());
+    for (std::size_t k = 0; k < got.size(); ++k)
+        at[k] = std::size_t(got[k]) - rows.first;
+    for (std::size_t k = 0; k < rows.count; ++k)
+        out.gid.push_back(long(rows.first + k));
     for (auto const& f : mine.fields)
     {
-        auto const all = gatherOnRoot(f.values, comm_, size_, rank_);
         SolverState::Field g;
         g.name = f.name;
         g.components = f.components;
-        if (root())
-        {
-            std::size_t const c = std::size_t(f.components);
-            g.values.resize(n * c);
-            for (std::size_t k = 0; k < n; ++k)
-                std::copy_n(all.begin() + long(k * c), c, g.values.begin() + long(std::size_t(gid[k]) * c));
-        }
+        g.values.resize(rows.count * std::size_t(f.components));
+        placeRows(g.values.data(), exchangeAll(f.values, times(count, f.components), comm_), at,
+                  std::size_t(f.components));
         out.fields.push_back(std::move(g));
     }
-    auto const length = gatherOnRoot(mine.rowLength, comm_, size_, rank_);
-    auto const mask = gatherOnRoot(mine.pairMask, comm_, size_, rank_);
-    auto const phi = gatherOnRoot(mine.pairIntegrity, comm_, size_, rank_);
-    if (!root() || length.empty())
+    if (!hasPairs)
         return out;
-    // The rows' pairs, gathered rank by rank, moved into global-id order.
-    std::vector<long> gatheredStart(n + 1, 0);
-    for (std::size_t k = 0; k < n; ++k)
-        gatheredStart[k + 1] = gatheredStart[k] + length[k];
-    out.rowLength.resize(n);
-    for (std::size_t g = 0; g < n; ++g)
-        out.rowLength[g] = length[rowOfGid[g]];
-    out.pairMask.reserve(mask.size());
-    out.pairIntegrity.reserve(phi.size());
-    for (std::size_t g = 0; g < n; ++g)
+    // The rows' pairs, received row after row, moved to their rows' places in the block.
+    auto const length = exchangeAll(mine.rowLength, count, comm_);
+    out.rowLength.assign(rows.count, 0);
+    for (std::size_t k = 0; k < got.size(); ++k)
+        out.rowLength[at[k]] = length[k];
+    std::vector<long> start(rows.count + 1, 0);
+    for (std::size_t r = 0; r < rows.count; ++r)
+        start[r + 1] = start[r] + out.rowLength[r];
+    auto placePairs = [&](auto const& received, auto& to)
     {
-        std::size_t const k = rowOfGid[g];
-        out.pairMask.insert(out.pairMask.end(), mask.begin() + gatheredStart[k], mask.begin() + gatheredStart[k + 1]);
-        if (!phi.empty())
-            out.pairIntegrity.insert(out.pairIntegrity.end(), phi.begin() + gatheredStart[k],
-                                     phi.begin() + gatheredStart[k + 1]);
+        to.resize(std::size_t(start[rows.count]));
+        long from = 0;
+        for (std::size_t k = 0; k < got.size(); ++k)
+        {
+            std::copy_n(received.begin() + from, length[k], to.begin() + start[at[k]]);
+            from += length[k];
+        }
+    };
+    placePairs(exchangeAll(mine.pairMask, pairs, comm_), out.pairMask);
+    if (hasIntegrity)
+        placePairs(exchangeAll(mine.pairIntegrity, pairs, comm_), out.pairIntegrity);
+    return out;
+#endif
+}
+
+HostParticles RunRanks::fetch(HostParticles const& block, Rows rows, std::vector<GlobalId> const& wanted) const
+{
+    HostParticles out(block.dim, LocalIndex(wanted.size()));
+    auto src = block;
+#ifdef TLSPH_HAVE_MPI
+    if (!many())
+#endif
+    {
+        std::vector<std::size_t> at(wanted.size());
+        for (std::size_t k = 0; k < wanted.size(); ++k)
+        {
+            if (wanted[k] < 0 || std::size_t(wanted[k]) >= rows.count)
+                throw std::runtime_error("tlsph: no particle " + std::to_string(wanted[k]) + " in the saved rows");
+            at[k] = std::size_t(wanted[k]);
+        }
+        forEachParticleFieldPair(out, src,
+                                 [&](char const*, auto& to, auto& from)
+                                 {
+                                     std::size_t const w = rowWidth(from);
+                                     auto const picked = pickRows(from.data(), at, w);
+                                     std::copy(picked.begin(), picked.end(), to.data());
+                                 });
+        return out;
     }
-    for (std::size_t g = 0; g < n; ++g)
-        out.gid.push_back(long(g));
+#ifdef TLSPH_HAVE_MPI
+    auto const firsts = blockFirsts(rows.total, size_);
+    std::vector<std::size_t> order(wanted.size());
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::string bad;
+    for (auto g : wanted)
+        if (g < 0 || std::size_t(g) >= rows.total)
+            bad = "no particle " + std::to_string(g) + " in the saved rows";
+    bad = firstError(bad);
+    if (!bad.empty())
+        throw std::runtime_error("tlsph: " + bad);
+    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return wanted[a] < wanted[b]; });
+    std::vector<GlobalId> ask(wanted.size());
+    std::vector<long> count(std::size_t(size_), 0);
+    for (std::size_t k = 0; k < order.size(); ++k)
+    {
+        ask[k] = wanted[order[k]];
+        ++count[std::size_t(blockOwner(firsts, std::size_t(ask[k])))];
+    }
+    std::vector<long> asked;
+    auto const requests = exchangeAll(ask, count, comm_, &asked);
+    std::vector<std::size_t> rowsAsked(requests.size());
+    for (std::size_t k = 0; k < requests.size(); ++k)
+        rowsAsked[k] = std::size_t(requests[k]) - rows.first;
+    forEachParticleFieldPair(out, src,
+                             [&](char const*, auto& to, auto& from)
+                             {
+                                 std::size_t const w = rowWidth(from);
+                                 auto const answer =
+                                     exchangeAll(pickRows(from.data(), rowsAsked, w), times(asked, w), comm_);
+                                 placeRows(to.data(), answer, order, w);
+                             });
+    return out;
+#endif
+}
+
+SolverState RunRanks::fetch(SolverState const& block, Rows rows, std::vector<long> const& wanted) const
+{
+    SolverState out;
+    out.brokenPairs = block.brokenPairs;
+    out.frictionWork = block.frictionWork;
+    out.contactSearched = block.contactSearched;
+    out.gid = wanted;
+    for (auto const& f : block.fields)
+        out.fields.push_back({f.name, f.components, {}});
+    std::vector<long> start(block.rowLength.size() + 1, 0);
+    for (std::size_t r = 0; r < block.rowLength.size(); ++r)
+        start[r + 1] = start[r] + block.rowLength[r];
+    // The answer to requests for the block's rows `at` (perRank[r] of them from rank r, in rank
+    // order): send(values, values per row, values per rank or null) for the fields, then the row
+    // lengths and the pairs.
+    auto answer = [&](std::vector<std::size_t> const& at, std::vector<long> const& perRank, bool pairs,
+                      bool integrity, auto&& send)
+    {
+        for (auto const& f : block.fields)
+            send(pickRows(f.values.data(), at, std::size_t(f.components)), f.components, nullptr);
+        if (!pairs)
+            return;
+        std::vector<long> length(at.size()), pairsPerRank(perRank.size(), 0);
+        std::vector<std::uint8_t> mask;
+        std::vector<double> phi;
+        std::size_t k = 0;
+        for (std::size_t r = 0; r < perRank.size(); ++r)
+            for (long m = 0; m < perRank[r]; ++m, ++k)
+            {
+                auto const b = start[at[k]], e = start[at[k] + 1];
+                length[k] = e - b;
+                pairsPerRank[r] += e - b;
+                mask.insert(mask.end(), block.pairMask.begin() + b, block.pairMask.begin() + e);
+                if (integrity)
+                    phi.insert(phi.end(), block.pairIntegrity.begin() + b, block.pairIntegrity.begin() + e);
+            }
+        send(std::move(length), 1, nullptr);
+        send(std::move(mask), 0, &pairsPerRank);
+        if (integrity)
+            send(std::move(phi), 0, &pairsPerRank);
+    };
+    std::size_t field = 0;
+    auto store = [&](auto&& got)
+    {
+        using T = typename std::decay_t<decltype(got)>::value_type;
+        if constexpr (std::is_same_v<T, double>)
+        {
+            if (field < out.fields.size())
+                out.fields[field++].values = std::move(got);
+            else
+                out.pairIntegrity = std::move(got);
+        }
+        else if constexpr (std::is_same_v<T, long>)
+            out.rowLength = std::move(got);
+        else
+            out.pairMask = std::move(got);
+    };
+#ifdef TLSPH_HAVE_MPI
+    if (!many())
+#endif
+    {
+        std::vector<std::size_t> at(wanted.size());
+        for (std::size_t k = 0; k < wanted.size(); ++k)
+        {
+            if (wanted[k] < long(rows.first) || std::size_t(wanted[k]) >= rows.first + rows.count)
+                throw std::runtime_error("tlsph: no particle " + std::to_string(wanted[k]) + " in the saved rows");
+            at[k] = std::size_t(wanted[k]) - rows.first;
+        }
+        answer(at, {long(at.size())}, !block.rowLength.empty(), !block.pairIntegrity.empty(),
+               [&](auto&& values, int, std::vector<long> const*) { store(std::move(values)); });
+        return out;
+    }
+#ifdef TLSPH_HAVE_MPI
+    std::string bad;
+    for (long g : wanted)
+        if (g < 0 || std::size_t(g) >= rows.total)
+            bad = "no particle " + std::to_string(g) + " in the saved rows";
+    bad = firstError(bad);
+    if (!bad.empty())
+        throw std::runtime_error("tlsph: " + bad);
+    auto const firsts = blockFirsts(rows.total, size_);
+    std::vector<long> count(std::size_t(size_), 0);
+    for (long g : wanted) // ascending: grouped by owner
+        ++count[std::size_t(blockOwner(firsts, std::size_t(g)))];
+    std::vector<long> asked;
+    auto const requests = exchangeAll(wanted, count, comm_, &asked);
+    std::vector<std::size_t> at(requests.size());
+    for (std::size_t k = 0; k < requests.size(); ++k)
+        at[k] = std::size_t(requests[k]) - rows.first;
+    // A rank's block may hold no rows: the pair list is there if any rank has one.
+    bool const pairs = max(int(!block.rowLength.empty())) != 0;
+    bool const integrity = max(int(!block.pairIntegrity.empty())) != 0;
+    answer(at, asked, pairs, integrity,
+           [&](auto&& values, int width, std::vector<long> const* perRank)
+           { store(exchangeAll(values, perRank ? *perRank : times(asked, width), comm_)); });
     return out;
 #endif
 }

@@ -1,11 +1,13 @@
 #pragma once
-// The ranks of a `tlsph run` under mpirun, as the runner sees them: rank 0 writes every file and
-// every line; the particle fields of a frame or a checkpoint and the solver's state are gathered
-// on rank 0 in global-id order (the files are those of a one-rank run: ParaView and a restart
-// on any number of ranks read them the same); probe values and the stop signal are reduced over
-// the ranks. One rank (no MPI, or mpirun -np 1): every call returns its argument.
-#include "Checkpoint.hpp"
+// The ranks of a `tlsph run` under mpirun, as the runner sees them: rank 0 writes every line and
+// the small files; every rank writes and reads its block of the rows of each particle frame and
+// checkpoint (parallel HDF5, OutputHdf5.hpp). The particles a rank owns (a bisection of space)
+// are moved to the rank whose file block holds their global ids, and back on a restart; the
+// files are those of a one-rank run, rows in global-id order, so that ParaView and a restart on
+// any number of ranks read them the same. Probe values and the stop signal are reduced over the
+// ranks. One rank (no MPI, or mpirun -np 1): the block is every row.
 #include "OutputFields.hpp"
+#include "OutputHdf5.hpp"
 
 #include <tlsph/SolverState.hpp>
 
@@ -13,11 +15,17 @@
 #include <mpi.h>
 #endif
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
 namespace tlsph
 {
+// Rows per block unit of a file: the blocks of the ranks are whole units, and a checkpoint's
+// checksums are taken unit by unit (Checkpoint.cpp), so that a file reads the same whatever
+// number of ranks wrote it.
+inline constexpr std::size_t fileUnitRows = 1024;
+
 class RunRanks
 {
   public:
@@ -31,18 +39,34 @@ class RunRanks
     MPI_Comm comm() const { return comm_; }
 #endif
 
+    // The communicator a file of every rank is opened on (oneProcess on one rank).
+    FileComm fileComm() const;
+
     long sum(long v) const;
     void sum(std::vector<double>& v) const; // in place, element by element
     int max(int v) const;
     long fromRoot(long v) const; // rank 0's value on every rank
+    std::string fromRoot(std::string const& v) const;
+    long sumBefore(long v) const; // the sum over the lower ranks (0 on rank 0)
+    // Every rank's values on rank 0, in rank order (empty elsewhere).
+    std::vector<std::uint64_t> onRoot(std::vector<std::uint64_t> const& mine) const;
     // An error seen on some ranks, on every rank: the first such rank's message ("" if none).
     std::string firstError(std::string const& mine) const;
 
-    // The owned particles of every rank in one set on rank 0, rows in global-id order (an empty
-    // set elsewhere). `owned`: this rank's owned rows, in any order, with their global ids.
-    HostParticles gather(HostParticles const& owned) const;
-    // Every rank's solver state (tlsph::Solver::state) in one, in global-id order, on rank 0.
-    SolverState gather(SolverState const& mine) const;
+    // This rank's rows of a file of `total` rows: whole units of fileUnitRows, dealt out in rank
+    // order.
+    Rows block(std::size_t total) const;
+    // This rank's block of every rank's owned particles, rows in global-id order. `owned`: this
+    // rank's rows, in any order, with their global ids (0 .. total - 1 over all ranks).
+    HostParticles toBlock(HostParticles const& owned, std::size_t total) const;
+    // This rank's block of every rank's solver state (tlsph::Solver::state), rows in global-id
+    // order (gid: the block's ids).
+    SolverState toBlock(SolverState const& mine, std::size_t total) const;
+    // The inverse, for a restart: the rows `wanted` (global ids) from the blocks `rows` of
+    // every rank (block: this rank's), in the order of `wanted`.
+    HostParticles fetch(HostParticles const& block, Rows rows, std::vector<GlobalId> const& wanted) const;
+    // The same for a solver state; `wanted` ascending (the result's gid).
+    SolverState fetch(SolverState const& block, Rows rows, std::vector<long> const& wanted) const;
 
   private:
 #ifdef TLSPH_HAVE_MPI

@@ -44,12 +44,27 @@ SolverState::Field gatherInGidOrder(std::string const& name, View const& v, std:
     return f;
 }
 
-// The inverse: fills the first `rows` rows of v from f, which holds n rows in global-id order
-// (rows past `rows` keep their contents).
+// The rows of a saved state: row r holds the particle with global id gid[r] (ascending).
+struct SavedRows
+{
+    std::vector<long> const& gid;
+    std::size_t size() const { return gid.size(); }
+    std::size_t operator()(long g) const
+    {
+        auto const it = std::lower_bound(gid.begin(), gid.end(), g);
+        if (it == gid.end() || *it != g)
+            throw std::runtime_error("the saved state has no row for particle " + std::to_string(g));
+        return std::size_t(it - gid.begin());
+    }
+};
+
+// The inverse: fills the first `rows` rows of v from f, which holds the rows `saved` (rows past
+// `rows` keep their contents).
 template <class View, class GidHost>
-void scatterFromGidOrder(SolverState::Field const& f, View const& v, GidHost const& gid, std::size_t n,
+void scatterFromGidOrder(SolverState::Field const& f, View const& v, GidHost const& gid, SavedRows const& saved,
                          std::size_t rows)
 {
+    std::size_t const n = saved.size();
     int const comps = componentsOf(v);
     if (f.components != comps || f.values.size() != n * std::size_t(comps))
         throw std::runtime_error("solver field '" + f.name + "' holds " +
@@ -59,7 +74,7 @@ void scatterFromGidOrder(SolverState::Field const& f, View const& v, GidHost con
     auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
     for (std::size_t k = 0; k < rows; ++k)
     {
-        std::size_t const row = std::size_t(gid(k)) * std::size_t(comps);
+        std::size_t const row = saved(long(gid(k))) * std::size_t(comps);
         if constexpr (int(View::rank) == 1)
             m(k) = f.values[row];
         else
@@ -135,10 +150,11 @@ SolverState Solver<MemorySpace>::state() const
 template <class MemorySpace>
 void Solver<MemorySpace>::restoreState(SolverState const& s)
 {
-    // The saved state holds every particle in global-id order; this rank's rows pick theirs by
-    // global id (on many ranks: the owned rows, and the halo's first-layer rows their masks).
+    // The saved state holds rows by global id (s.gid, ascending: every particle, or at least this
+    // rank's); this rank's rows pick theirs (on many ranks: the owned rows, and the halo's
+    // first-layer rows their masks).
     std::size_t const owned = std::size_t(p_.numOwned);
-    std::size_t const n = std::size_t(ranks_.sum(long(owned)));
+    Impl::SavedRows const savedRows{s.gid};
     auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
     std::vector<std::string> expected = {"hourglass_force", "hourglass_work", "external_work"};
     if (contact_.active())
@@ -163,11 +179,11 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                                      (f.name.rfind("contact", 0) == 0
                                           ? " (it was written by a run with contact)"
                                           : ""));
-    Impl::scatterFromGidOrder(field("hourglass_force"), hourglassForce_, gid, n, owned);
-    Impl::scatterFromGidOrder(field("hourglass_work"), hourglassWork_, gid, n, owned);
-    Impl::scatterFromGidOrder(field("external_work"), externalWork_, gid, n, owned);
+    Impl::scatterFromGidOrder(field("hourglass_force"), hourglassForce_, gid, savedRows, owned);
+    Impl::scatterFromGidOrder(field("hourglass_work"), hourglassWork_, gid, savedRows, owned);
+    Impl::scatterFromGidOrder(field("external_work"), externalWork_, gid, savedRows, owned);
     if (anyCohesive_)
-        Impl::scatterFromGidOrder(field("fracture_work"), fractureWork_, gid, n, owned);
+        Impl::scatterFromGidOrder(field("fracture_work"), fractureWork_, gid, savedRows, owned);
     if (countersRestored_)
     {
         // The counters' works are the sums of these accumulators: a mismatch is a damaged file.
@@ -186,11 +202,11 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
     }
     if (contact_.active())
     {
-        Impl::scatterFromGidOrder(field("contact_force"), contact_.forces(), gid, n, owned);
-        Impl::scatterFromGidOrder(field("contact_potential"), contact_.potentials(), gid, n, owned);
-        Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, n, owned);
-        Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid, n, owned);
-        Impl::scatterFromGidOrder(field("contact_friction_work"), contact_.frictionWorks(), gid, n, owned);
+        Impl::scatterFromGidOrder(field("contact_force"), contact_.forces(), gid, savedRows, owned);
+        Impl::scatterFromGidOrder(field("contact_potential"), contact_.potentials(), gid, savedRows, owned);
+        Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, savedRows, owned);
+        Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid, savedRows, owned);
+        Impl::scatterFromGidOrder(field("contact_friction_work"), contact_.frictionWorks(), gid, savedRows, owned);
         refreshGhostPositions(ghosts_, contact_.searchPositions());
         double const friction = contact_.frictionWork();
         if (std::memcmp(&friction, &s.frictionWork, sizeof(double)) != 0)
@@ -214,15 +230,16 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         auto const list = hostCopy(list_);
         auto const rows = list.rows();
         auto const indices = list.indices;
-        if (s.rowLength.size() != n)
+        std::size_t const saved = savedRows.size();
+        if (s.rowLength.size() != saved)
             throw std::runtime_error("the saved pair list has " + std::to_string(s.rowLength.size()) +
-                                     " rows, this case " + std::to_string(n));
-        std::vector<long> start(n + 1, 0);
-        for (std::size_t g = 0; g < n; ++g)
-            start[g + 1] = start[g] + s.rowLength[g];
-        if (std::size_t(start[n]) != s.pairMask.size())
+                                     " rows, the saved state " + std::to_string(saved));
+        std::vector<long> start(saved + 1, 0);
+        for (std::size_t r = 0; r < saved; ++r)
+            start[r + 1] = start[r] + s.rowLength[r];
+        if (std::size_t(start[saved]) != s.pairMask.size())
             throw std::runtime_error("the saved pair mask has " + std::to_string(s.pairMask.size()) +
-                                     " entries, its rows " + std::to_string(start[n]));
+                                     " entries, its rows " + std::to_string(start[saved]));
         if (s.pairIntegrity.size() != (anyCohesive_ ? s.pairMask.size() : 0))
             throw std::runtime_error("the saved state has " + std::to_string(s.pairIntegrity.size()) +
                                      " pair integrities, this case " +
@@ -236,20 +253,21 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         {
             long const length = rows.count(LocalIndex(k));
             std::size_t const g = std::size_t(gid(k));
-            if (s.rowLength[g] != length)
+            std::size_t const r = savedRows(long(g));
+            if (s.rowLength[r] != length)
                 throw std::runtime_error("particle " + std::to_string(g) + " has " +
-                                         std::to_string(s.rowLength[g]) +
+                                         std::to_string(s.rowLength[r]) +
                                          " reference neighbours in the saved state, " +
                                          std::to_string(length) + " in this case");
-            long slot = start[g];
+            long slot = start[r];
             for (PairIndex p = rows.begin(LocalIndex(k)); p < rows.end(LocalIndex(k)); p += rows.stride())
             {
-                std::size_t const saved = std::size_t(slot++);
-                bool const intact = s.pairMask[saved] != 0;
+                std::size_t const at = std::size_t(slot++);
+                bool const intact = s.pairMask[at] != 0;
                 int const j = Impl::pairNeighbour(indices(p));
                 indices(p) = intact ? j : -1 - j;
                 if (anyCohesive_) // a pair a failed particle broke keeps its phi until the next break
-                    phi(p) = s.pairIntegrity[saved];
+                    phi(p) = s.pairIntegrity[at];
                 if (!intact)
                 {
                     // As the run marked it: a row that keeps its reference correction keeps the
