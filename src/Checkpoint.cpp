@@ -298,7 +298,14 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks cons
                 integrityPairs = long(pairs.rows.total);
             }
         }
-        f.attribute("checksum_scalars", scalarChecksum(c, long(rows.total), integrityPairs));
+        // Every rank wrote the same scalars (a collective write): a disagreement is a bug.
+        std::string const scalars = scalarChecksum(c, long(rows.total), integrityPairs);
+        std::string const disagree = ranks.firstError(
+            ranks.fromRoot(scalars) == scalars ? "" : "rank " + std::to_string(ranks.rank()) +
+                                                          " holds other scalars (time, counters, extras) than rank 0");
+        if (!disagree.empty())
+            throw std::runtime_error(disagree);
+        f.attribute("checksum_scalars", scalars);
         f.attribute("complete", long(1)); // written last
         f.close();
         if (ranks.root())

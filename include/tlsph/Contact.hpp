@@ -17,7 +17,9 @@
 //
 // Each particle gathers the force of its own row of the candidate list (no atomics); the pair
 // force is computed from exactly negated inputs, so f_JI = -f_IJ bitwise and the run is
-// deterministic at any thread count.
+// deterministic at any thread count. Each row is sorted by its candidates' keys (8 global id +
+// mirror reflection), so the sums are also the same on any number of ranks; there the search
+// runs over the local rows and a contact halo of other ranks' particles (tlsph/ContactHalo.hpp).
 //
 // Candidates: a cell-list search over the current positions (tlsph::buildNeighborList with
 // BodyFilter::OtherBody), radius r_I = (1 + eta) (dx_b + max dx of b's partners) / 2 + skin with
@@ -35,6 +37,7 @@
 // (pairs in contact or about to be) at the last force computation. eta covers a pair closing by
 // d_c / 4 in one step (relative speed up to about 0.7 c at CFL 0.3).
 #include <tlsph/BodyModel.hpp>
+#include <tlsph/ContactHalo.hpp>
 #include <tlsph/DeterministicSum.hpp>
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/NeighborList.hpp>
@@ -46,6 +49,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -122,6 +126,13 @@ class Contact
             ContactSettings const& settings, int dim);
 
     bool active() const { return active_; }
+    // The keys of the local rows (8 global id + reflection: the order of every candidate row).
+    void setRowKeys(Kokkos::View<long long*, MemorySpace> const& key) { key_ = key; }
+#ifdef TLSPH_HAVE_MPI
+    // Many ranks: the search also sees the other ranks' particles near this rank's.
+    void setHalo(ContactHalo<MemorySpace> halo) { halo_ = std::make_shared<ContactHalo<MemorySpace>>(std::move(halo)); }
+    ContactHalo<MemorySpace> const* halo() const { return halo_.get(); }
+#endif
 
     // Searches again if needed (current positions) and computes the contact force on each particle
     // (forces(): the force kernel adds f / m to the accelerations); with dt > 0 also accumulates
@@ -182,9 +193,19 @@ class Contact
     // Public for CUDA lambdas; not part of the user interface.
     void search(Particles const& p);
     bool needsSearch(Particles const& p) const;
-    void computeForces(Particles const& p, double dt);
+    template <class XView, class MView, class BView>
+    void computeForces(XView const& x, XView const& v, MView const& mass, BView const& body, LocalIndex numOwned,
+                       double dt);
 
   private:
+    bool distributed() const
+    {
+#ifdef TLSPH_HAVE_MPI
+        return halo_ != nullptr;
+#else
+        return false;
+#endif
+    }
     void update(Particles const& p, double dt, bool searchNow);
     bool active_ = false;
     int dim_ = 3;
@@ -203,6 +224,10 @@ class Contact
     NeighborSearchBuffers<device_type> searchBuffers_;
     Statistics stats_;
     DeterministicSum<1, MemorySpace> sum_; // friction work and potential, thread-count independent
+    Kokkos::View<long long*, MemorySpace> key_;
+#ifdef TLSPH_HAVE_MPI
+    std::shared_ptr<ContactHalo<MemorySpace>> halo_;
+#endif
 };
 
 namespace Impl
@@ -312,6 +337,10 @@ bool Contact<MemorySpace>::needsSearch(Particles const& p) const
             m = d2 > m ? d2 : m;
         },
         Kokkos::Max<double>(maxMove2));
+#ifdef TLSPH_HAVE_MPI
+    if (halo_) // a particle of another rank may have moved into reach
+        maxMove2 = halo_->globalMax(maxMove2);
+#endif
     return maxMove2 > 0.25 * skin_ * skin_;
 }
 
@@ -333,22 +362,35 @@ void Contact<MemorySpace>::restoreSearch(Particles const& p, bool searched)
     so.dim = dim_;
     so.includeSelf = false;
     so.filter = BodyFilter::OtherBody;
-    list_ = buildNeighborList(execution_space(), xSearch_, radius_, p.body, p.numOwned, p.numTotal(), so,
-                              &searchBuffers_);
+    execution_space space;
+#ifdef TLSPH_HAVE_MPI
+    if (halo_)
+    {
+        auto& h = *halo_;
+        h.build(xSearch_, radius_, p.body, p.mass, p.numOwned);
+        list_ = buildNeighborList(space, h.xSearch, h.radius, h.body, p.numOwned, h.numLocal() + h.numRemote(), so,
+                                  &searchBuffers_);
+        sortRowsByKey(space, list_, h.key);
+        built_ = true;
+        return;
+    }
+#endif
+    list_ = buildNeighborList(space, xSearch_, radius_, p.body, p.numOwned, p.numTotal(), so, &searchBuffers_);
+    if (key_.extent(0) > 0)
+        sortRowsByKey(space, list_, key_);
     built_ = true;
 }
 
+// x, v, mass, body: of the candidates (the particle set, or [local | contact halo] on many ranks).
 template <class MemorySpace>
-void Contact<MemorySpace>::computeForces(Particles const& p, double dt)
+template <class XView, class MView, class BView>
+void Contact<MemorySpace>::computeForces(XView const& x, XView const& v, MView const& mass, BView const& body,
+                                         LocalIndex numOwned, double dt)
 {
     execution_space space;
     auto offsets = list_.offsets;
     auto indices = list_.indices;
     auto laws = laws_;
-    auto x = p.x;
-    auto v = p.v;
-    auto mass = p.mass;
-    auto body = p.body;
     auto force = force_;
     auto potential = potential_;
     auto omega2 = omega2_;
@@ -356,7 +398,7 @@ void Contact<MemorySpace>::computeForces(Particles const& p, double dt)
     int const nb = numBodies_;
     double const near2 = nearFactor * nearFactor;
     Kokkos::parallel_for(
-        "tlsph::Contact::force", Kokkos::RangePolicy<execution_space>(space, 0, p.numOwned),
+        "tlsph::Contact::force", Kokkos::RangePolicy<execution_space>(space, 0, numOwned),
         KOKKOS_LAMBDA(int i) {
             int const bi = body(i);
             double f[3] = {0.0, 0.0, 0.0};
@@ -402,6 +444,10 @@ void Contact<MemorySpace>::apply(Particles const& p, double dt, double maxMove2)
 {
     if (!active_)
         return;
+#ifdef TLSPH_HAVE_MPI
+    if (halo_ && built_ && skin_ > 0.0) // a particle of another rank may have moved into reach
+        maxMove2 = halo_->globalMax(maxMove2);
+#endif
     update(p, dt, !built_ || skin_ <= 0.0 || maxMove2 > 0.25 * skin_ * skin_);
 }
 
@@ -418,7 +464,15 @@ void Contact<MemorySpace>::update(Particles const& p, double dt, bool searchNow)
         stats_.searchSeconds += timer.seconds();
     }
     timer.reset();
-    computeForces(p, dt);
+#ifdef TLSPH_HAVE_MPI
+    if (halo_)
+    {
+        halo_->refresh(p.x, p.v);
+        computeForces(halo_->x, halo_->v, halo_->mass, halo_->body, p.numOwned, dt);
+    }
+    else
+#endif
+        computeForces(p.x, p.v, p.mass, p.body, p.numOwned, dt);
     if (timing_)
         space.fence();
     ++stats_.updates;

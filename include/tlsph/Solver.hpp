@@ -197,6 +197,8 @@ class Solver
     void imposeAffineDeformation(Mat3 const& A, Vec3 const& b);
     // Recomputes F, stress (without advancing history: dt = 0) and accelerations.
     void refreshForces();
+    void setupContactRows();                           // the contact's row keys and halo
+    Kokkos::View<long long*, MemorySpace> rowKeys() const; // 8 global id + reflection of every row
 
     // Seconds per phase, fenced, when settings().timePhases is on (the reference build always).
     struct Timers

@@ -4,7 +4,7 @@
 // energies of the checkpoints to 1e-12 (sums over the ranks). Then a checkpoint of the many-rank
 // run continues on all ranks and on one, and both end as the uninterrupted run; a run that goes
 // unstable stops every rank with one report; a bad case file throws the same located error on
-// every rank.
+// every rank; contact with friction runs across the ranks' cuts with the answers of one rank.
 #include "CaseReader.hpp"
 #include "CaseRun.hpp"
 #include "Checkpoint.hpp"
@@ -260,30 +260,48 @@ TEST(MpiRun, ABadCaseFileGivesTheSameLocatedErrorOnEveryRank)
     EXPECT_FALSE(fs::exists(root + "/out")) << "nothing written";
 }
 
-// Contact between bodies is not distributed yet: every rank refuses the case with the same message
-// before anything is written.
-TEST(MpiRun, ContactIsRefusedOnManyRanks)
+// A copper cylinder with hourglass control on a steel anvil, Coulomb friction 0.3, struck
+// obliquely so that it slides (tests/host_restart.cpp's anvil): contact across the ranks' cuts
+// through the contact halo (tlsph/ContactHalo.hpp). The many-rank checkpoints are those of one
+// rank, bitwise (contact forces, potentials, spring sums, search positions and friction work per
+// particle included), and the step-20 one continues on all ranks to the same end.
+TEST(MpiRun, ContactWithFrictionOnManyRanksAsOnOne)
 {
-    auto const root = sharedFolder("contact");
+    auto const root = sharedFolder("anvil");
     auto const file = writeCase(root, "problem: dynamics\n"
-                                      "dimension: 1\n"
+                                      "dimension: 3\n"
                                       "bodies:\n"
-                                      "  - {name: flyer, shape: box, min: [-0.001], max: [0.0], spacing: 1.0e-4,\n"
-                                      "     material: ofhc_copper, velocity: [100.0]}\n"
-                                      "  - {name: target, shape: box, min: [1.0e-4], max: [0.002], spacing: 1.0e-4,\n"
-                                      "     material: ofhc_copper}\n"
-                                      "contact: {type: particle_to_particle}\n"
-                                      "time: {end_time: 1.0e-7}\n");
-    std::string what;
-    try
+                                      "  - {name: bar, shape: cylinder, center: [0.0, 0.0, 0.00025], radius: 0.0015, axis: z,\n"
+                                      "     length: 0.004, spacing: 5.0e-4, material: ofhc_copper, hourglass: 0.5,\n"
+                                      "     velocity: [40.0, 0.0, -190.0]}\n"
+                                      "  - {name: anvil, shape: box, min: [-0.003, -0.003, -0.0015], max: [0.003, 0.003, 0.0],\n"
+                                      "     spacing: 5.0e-4, material: steel_elastic}\n"
+                                      "contact: {type: particle_to_particle, friction: 0.3}\n"
+                                      "time: {end_time: 2.0e-6}\n"
+                                      "output: {interval: 1.0e-6, fields: [velocity, damage]}\n"
+                                      "checkpoint: {interval: 20, keep: 100}\n");
+    std::string const alone = root + "/alone_" + std::to_string(worldRank());
+    auto const one = run(file, alone, true);
+    ASSERT_EQ(one.status, "finished") << one.message;
+    std::string const reference = root + "/alone_0", many = root + "/many";
+    auto const s = run(file, many, false);
+    ASSERT_EQ(s.status, "finished") << s.message;
+    EXPECT_EQ(s.steps, one.steps);
+    std::string const last = "/" + tlsph::checkpointName(s.steps);
+    expectSameCheckpoint(reference + last, many + last);
+    expectSameFrame(reference, many, s.steps, s.particles);
+    if (worldRank() == 0)
     {
-        run(file, root + "/out", false);
+        auto const a = tlsph::readCheckpoint(reference + last), b = tlsph::readCheckpoint(many + last);
+        EXPECT_GT(a.solver.frictionWork, 0.0) << "the bar slides on the anvil";
+        EXPECT_TRUE(close(a.solver.frictionWork, b.solver.frictionWork))
+            << a.solver.frictionWork << " vs " << b.solver.frictionWork;
+        std::printf("[mpi run] anvil with friction on %d ranks: %ld particles, %ld steps, friction work %.6g J: "
+                    "the checkpoint of one rank, bitwise\n",
+                    worldSize(), s.particles, s.steps, b.solver.frictionWork);
     }
-    catch (std::exception const& e)
-    {
-        what = e.what();
-    }
-    EXPECT_NE(what.find("contact between bodies cannot run on many ranks yet"), std::string::npos) << what;
-    EXPECT_FALSE(fs::exists(root + "/out")) << "nothing written";
+    auto const again = run(file, root + "/restart_many", false, many + "/" + tlsph::checkpointName(20));
+    ASSERT_EQ(again.status, "finished") << again.message;
+    expectSameCheckpoint(reference + last, root + "/restart_many" + last);
 }
 } // namespace

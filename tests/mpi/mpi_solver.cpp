@@ -78,7 +78,8 @@ double relative(double a, double b) { return std::fabs(a - b) / std::max({std::f
 
 // Runs `steps` steps on one rank and on all, and compares. `check` names what the case must show
 // (so that the comparison covers the physics it is there for).
-void expectSameOnAnyRankCount(std::string const& name, std::string const& text, long steps,
+// Returns the particles in the contact halos of all ranks at the end (0 without contact).
+long expectSameOnAnyRankCount(std::string const& name, std::string const& text, long steps,
                               PairGradientSource source = PairGradientSource::Automatic)
 {
     SCOPED_TRACE(name);
@@ -87,13 +88,17 @@ void expectSameOnAnyRankCount(std::string const& name, std::string const& text, 
     settings.pairGradient = source;
     CaseSolver one(pr.particles.build<Memory>(), pr.bodies, settings);
     auto const oneStatus = one.run(1.0, steps);
-    ASSERT_TRUE(oneStatus.ok()) << oneStatus.describe();
+    EXPECT_TRUE(oneStatus.ok()) << oneStatus.describe();
+    if (!oneStatus.ok())
+        return 0;
 
     auto const part = distributeParticles<Memory>(pr.particles.build<Memory>(), settings, MPI_COMM_WORLD);
     CaseSolver many(part.particles, pr.bodies, settings, part.halo);
-    ASSERT_TRUE(many.ranks().distributed());
+    EXPECT_TRUE(many.ranks().distributed());
     auto const manyStatus = many.run(1.0, steps);
-    ASSERT_TRUE(manyStatus.ok()) << manyStatus.describe();
+    EXPECT_TRUE(manyStatus.ok()) << manyStatus.describe();
+    if (!manyStatus.ok())
+        return 0;
     EXPECT_EQ(many.stepCount(), one.stepCount());
     double const tMany = many.time(), tOne = one.time();
     EXPECT_EQ(std::memcmp(&tMany, &tOne, sizeof(double)), 0) << tMany << " vs " << tOne;
@@ -123,7 +128,8 @@ void expectSameOnAnyRankCount(std::string const& name, std::string const& text, 
     auto const e1 = one.energy(), eN = many.energy();
     for (auto [a, b, what] : {std::tuple{e1.kinetic, eN.kinetic, "kinetic"}, {e1.internal, eN.internal, "internal"},
                               {e1.hourglass, eN.hourglass, "hourglass"}, {e1.external, eN.external, "external"},
-                              {e1.fracture, eN.fracture, "fracture"}})
+                              {e1.fracture, eN.fracture, "fracture"}, {e1.contact, eN.contact, "contact"},
+                              {e1.friction, eN.friction, "friction"}})
         EXPECT_LE(relative(a, b), 1e-12) << what << ": " << a << " vs " << b;
     // Momenta against the sum of |m v| (a total near 0 has no relative precision).
     auto const m1 = one.momentum(), mN = many.momentum();
@@ -135,11 +141,14 @@ void expectSameOnAnyRankCount(std::string const& name, std::string const& text, 
         EXPECT_LE(std::fabs(m1.linear[d] - mN.linear[d]), 1e-12 * scale) << "momentum " << d;
     long const broken = many.brokenPairs();
     EXPECT_EQ(broken, one.brokenPairs());
+    long contactHalo = many.contact().halo() ? long(many.contact().halo()->numRemote()) : 0;
+    MPI_Allreduce(MPI_IN_PLACE, &contactHalo, 1, MPI_LONG, MPI_SUM, MPI_COMM_WORLD);
     if (worldRank() == 0)
         std::printf("[mpi solver] %-22s %d ranks: %ld particles, %ld steps, %ld broken pairs, %ld of them differ; "
-                    "halo %ld (first layer %ld) on rank 0, %.3g kB sent by rank 0\n",
+                    "halo %ld (first layer %ld) on rank 0, %.3g kB sent by rank 0; contact halos %ld\n",
                     name.c_str(), worldSize(), allCompared, many.stepCount(), broken, allDifferent,
-                    long(part.halo.particles), long(part.halo.rows), many.ranks().bytesSent() / 1e3);
+                    long(part.halo.particles), long(part.halo.rows), many.ranks().bytesSent() / 1e3, contactHalo);
+    return contactHalo;
 }
 
 // 3D copper bar with hourglass control, struck by a piston, elastic-plastic (Johnson-Cook).
@@ -251,6 +260,47 @@ TEST(MpiSolver, CrackingPlateCohesivePairs)
 {
     expectSameOnAnyRankCount("cohesive_plate", crackingPlate("correction_after_break: reference, softening_onset: 0.5"),
                              400);
+}
+
+// Contact between bodies across the ranks' cuts (tlsph/ContactHalo.hpp): a 1D copper flyer on a
+// target with spall failure, and a 2D steel projectile on a copper plate beside a mirror plane,
+// with friction, the bisection's first cut near the contact face: the contact halo holds other
+// ranks' particles and their mirror images (where a rank owns both bodies near a cut, its
+// reference halo holds the partners already).
+TEST(MpiSolver, ContactFlyerOnTarget)
+{
+    long const halo = expectSameOnAnyRankCount("contact_flyer",
+                             "problem: dynamics\n"
+                             "dimension: 1\n"
+                             "bodies:\n"
+                             "  - {name: flyer, shape: box, min: [-0.001], max: [0.0], spacing: 1.0e-5,\n"
+                             "     material: {library: ofhc_copper, spall_stress: 5.0e9}, velocity: [305.0]}\n"
+                             "  - {name: target, shape: box, min: [1.0e-5], max: [0.002], spacing: 1.0e-5,\n"
+                             "     material: {library: ofhc_copper, spall_stress: 5.0e9}}\n"
+                             "contact: {type: particle_to_particle}\n"
+                             "time: {end_time: 1.0}\n",
+                             400);
+    if (worldSize() == 3) // a cut at the impact face
+        EXPECT_GT(halo, 0) << "the flyer meets the target across a cut";
+}
+
+TEST(MpiSolver, ContactWithFrictionBesideAMirrorPlane)
+{
+    long const halo = expectSameOnAnyRankCount("contact_mirror",
+                             "problem: dynamics\n"
+                             "dimension: 2\n"
+                             "bodies:\n"
+                             "  - {name: plate, shape: box, min: [0.0, 0.0], max: [0.004, 0.002], spacing: 2.0e-4,\n"
+                             "     material: ofhc_copper, hourglass: 0.5}\n"
+                             "  - {name: projectile, shape: box, min: [0.0, 0.0022], max: [0.002, 0.0062], spacing: 2.0e-4,\n"
+                             "     material: steel_elastic, velocity: [60.0, -300.0]}\n"
+                             "contact: {type: particle_to_particle, friction: 0.3}\n"
+                             "boundary_conditions:\n"
+                             "  - {type: symmetry_plane, normal: x, position: 0.0}\n"
+                             "time: {end_time: 1.0}\n",
+                             150);
+    if (worldSize() == 2) // the cut between the bodies (on 3 ranks each rank near the face owns both)
+        EXPECT_GT(halo, 0) << "the projectile meets the plate across a cut";
 }
 
 // Axisymmetric copper bar on a wall: the axis mirror, the hoop terms.

@@ -76,8 +76,11 @@ EnergyBalance Solver<MemorySpace>::energy() const
     b.viscous = sums[2];
     b.hourglass = c.hourglassWork;
     b.external = c.externalWork;
-    b.contact = contact_.potentialEnergy();
-    b.friction = contact_.frictionWork();
+    double contact[2] = {contact_.potentialEnergy(), contact_.frictionWork()};
+    if (contact_.active())
+        ranks_.sum(contact, 2);
+    b.contact = contact[0];
+    b.friction = contact[1];
     if (anyCohesive_)
     {
         auto fw = fractureWork_;

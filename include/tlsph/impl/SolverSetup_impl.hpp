@@ -46,10 +46,9 @@ void Solver<MemorySpace>::setup()
     if (numUL != 0 && numUL != int(bodiesHost_.size()))
         throw std::invalid_argument("tlsph::Solver: total and updated Lagrangian bodies cannot be mixed");
     anyUpdatedLagrangian_ = numUL > 0;
-    if (ranks_.distributed() && (anyUpdatedLagrangian_ || settings_.contact.enabled()))
-        throw std::invalid_argument(std::string("tlsph::Solver: ") +
-                                    (anyUpdatedLagrangian_ ? "updated Lagrangian bodies" : "contact between bodies") +
-                                    " cannot run on many ranks yet (run this case on one rank)");
+    if (ranks_.distributed() && anyUpdatedLagrangian_)
+        throw std::invalid_argument("tlsph::Solver: updated Lagrangian bodies cannot run on many ranks yet (run "
+                                    "this case on one rank)");
     anyHourglass_ = false;
     anyFailureModel_ = false;
     for (auto const& b : bodiesHost_)
@@ -246,7 +245,52 @@ void Solver<MemorySpace>::setup()
         throw std::invalid_argument("tlsph::Solver: axisymmetric problems take no contact between bodies (not "
                                     "verified per radian) and no radial body force");
     contact_.setTiming(settings_.timePhases);
+    if (contact_.active())
+        setupContactRows();
     refreshForces();
+}
+
+template <class MemorySpace>
+void Solver<MemorySpace>::setupContactRows()
+{
+    // The candidates' keys (their order in every row), and on many ranks the contact halo: this
+    // rank may send its owned rows and their mirrors.
+    auto const key = rowKeys();
+    contact_.setRowKeys(key);
+#ifdef TLSPH_HAVE_MPI
+    if (ranks_.distributed())
+    {
+        auto const keyHost = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), key);
+        auto const source = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ghosts_.source);
+        std::size_t const n = std::size_t(p_.numTotal());
+        std::vector<long long> keys(keyHost.data(), keyHost.data() + n);
+        std::vector<char> sendable(n, 0);
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            long const k = long(i) - ghosts_.numSources;
+            sendable[i] = LocalIndex(i) < p_.numOwned ||
+                          (k >= 0 && k < ghosts_.numGhost && source(std::size_t(k)) < p_.numOwned);
+        }
+        contact_.setHalo(ContactHalo<MemorySpace>(ranks_.halo().comm, std::move(keys), std::move(sendable)));
+    }
+#endif
+}
+
+template <class MemorySpace>
+Kokkos::View<long long*, MemorySpace> Solver<MemorySpace>::rowKeys() const
+{
+    Kokkos::View<long long*, MemorySpace> key(Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::rowKey"),
+                                              p_.numTotal());
+    auto const gid = p_.gid;
+    int const firstMirror = ghosts_.numSources, numMirrors = ghosts_.numGhost;
+    auto const refl = ghosts_.reflection;
+    Kokkos::parallel_for(
+        "tlsph::Solver::rowKey", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numTotal()),
+        KOKKOS_LAMBDA(int i) {
+            int const m = i - firstMirror;
+            key(i) = 8 * (long long)gid(i) + (m >= 0 && m < numMirrors ? refl(m) : 0);
+        });
+    return key;
 }
 
 template <class MemorySpace>
@@ -265,15 +309,7 @@ void Solver<MemorySpace>::rebuildUpdatedLagrangian()
     {
         // The reference list, built once: each row in global-id order (the same sums on any
         // number of ranks), then sliced where that coalesces the loops.
-        Kokkos::View<long long*, MemorySpace> key(Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::pairKey"),
-                                                  p_.numTotal());
-        auto const gid = p_.gid;
-        int const firstMirror = ghosts_.numSources;
-        auto const refl = ghosts_.reflection;
-        Kokkos::parallel_for(
-            "tlsph::Solver::setup::pairKey", Kokkos::RangePolicy<execution_space>(space, 0, p_.numTotal()),
-            KOKKOS_LAMBDA(int i) { key(i) = 8 * (long long)gid(i) + (i < firstMirror ? 0 : refl(i - firstMirror)); });
-        sortRowsByKey(space, list_, key);
+        sortRowsByKey(space, list_, rowKeys());
         list_ = sliceNeighborList(space, list_, pairSliceWidth());
     }
 

@@ -112,6 +112,7 @@ SolverState Solver<MemorySpace>::state() const
         s.fields.push_back(Impl::gatherInGidOrder("contact_friction_work", contact_.frictionWorks(), order));
         s.contactSearched = contact_.searched();
         s.frictionWork = contact_.frictionWork();
+        ranks_.sum(&s.frictionWork, 1); // every rank's (the same on every rank)
     }
     if (anyCohesive_)
         s.fields.push_back(Impl::gatherInGidOrder("fracture_work", fractureWork_, order));
@@ -207,9 +208,13 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, savedRows, owned);
         Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid, savedRows, owned);
         Impl::scatterFromGidOrder(field("contact_friction_work"), contact_.frictionWorks(), gid, savedRows, owned);
+        ranks_.exchange(contact_.searchPositions()); // the reference halo's, from their owners
         refreshGhostPositions(ghosts_, contact_.searchPositions());
-        double const friction = contact_.frictionWork();
-        if (std::memcmp(&friction, &s.frictionWork, sizeof(double)) != 0)
+        double friction = contact_.frictionWork();
+        ranks_.sum(&friction, 1);
+        // Equal to rounding, not to the bit: a run on another number of ranks summed it in
+        // another order (the file's checksums catch damage).
+        if (std::fabs(friction - s.frictionWork) > 1e-12 * std::max({std::fabs(friction), std::fabs(s.frictionWork), 1e-300}))
             throw std::runtime_error("the saved friction work (" + std::to_string(s.frictionWork) +
                                      " J) is not the sum of the saved per-particle friction works (" +
                                      std::to_string(friction) + " J)");
