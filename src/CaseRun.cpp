@@ -974,7 +974,13 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         for (auto const method : {PartitionMethod::MortonRanges, PartitionMethod::CoordinateBisection})
         {
             auto const part = partitionParticles(position, weight, ranks, c.dim, method);
-            partitions += describePartition(partHalos(part, ranks, list, ghostSource), method);
+            auto halos = partHalos(part, ranks, list, ghostSource);
+            for (int r = 0; r < ranks; ++r) // what a run holds: the halo's second layer too
+            {
+                auto const layout = rankLayout(part, r, list, ghostSource, 2);
+                halos[std::size_t(r)].solverHalo = long(layout.gid.size()) - long(layout.numOwned);
+            }
+            partitions += describePartition(halos, method);
         }
     }
     double const dt = solver.stableTimeStep();

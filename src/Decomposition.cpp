@@ -257,9 +257,12 @@ std::string describePartition(std::vector<PartHalo> const& parts, PartitionMetho
     {
         auto const& p = parts[r];
         out += fmt::format("    rank {:>4}: {:>10} particles, {:>9} halo ({:5.1f} %), {:>12} pairs ({:5.2f} % to the "
-                           "halo)\n",
+                           "halo)",
                            r, p.owned, p.halo, p.owned > 0 ? 100.0 * double(p.halo) / double(p.owned) : 0.0, p.pairs,
                            p.pairs > 0 ? 100.0 * double(p.remotePairs) / double(p.pairs) : 0.0);
+        if (p.solverHalo > 0)
+            out += fmt::format(", {} in the solver's two layers", p.solverHalo);
+        out += "\n";
     };
     if (parts.size() <= maxLines)
         for (std::size_t r = 0; r < parts.size(); ++r)

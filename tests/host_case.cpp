@@ -440,3 +440,31 @@ TEST(CaseRun, LibraryMaterialCanDropItsDamageModel)
     EXPECT_EQ(m.johnsonCook.A, 90.0e6); // paper section 5.4: A = 90 MPa
 }
 } // namespace
+
+// `tlsph check --ranks 2` on a uniform 1D bar: each rank's halo is the particles within one
+// support radius of the cut, and the solver's two-layer halo (the rows the first layer's rows
+// reach too) holds exactly twice as many, in both partitions.
+TEST(CaseCheck, RanksReportTheSolversTwoLayerHalo)
+{
+    auto const file = writeCase("check_ranks", "problem: dynamics\n"
+                                                "dimension: 1\n"
+                                                "bodies:\n"
+                                                "  - {name: bar, shape: box, min: [0.0], max: [0.01], spacing: 1.0e-4,\n"
+                                                "     material: ofhc_copper}\n"
+                                                "time: {end_time: 1.0e-7}\n");
+    std::string const report = tlsph::checkDynamicsCase(tlsph::CaseNode::load(file), 0.0, "", 2);
+    int lines = 0;
+    for (std::size_t at = report.find("rank "); at != std::string::npos; at = report.find("rank ", at + 1))
+    {
+        long rank = -1, owned = 0, halo = 0, two = 0;
+        auto const line = report.substr(at, report.find('\n', at) - at);
+        ASSERT_EQ(std::sscanf(line.c_str(), "rank %ld: %ld particles, %ld halo", &rank, &owned, &halo), 3) << line;
+        auto const t = line.find(", ", line.find("halo)"));
+        ASSERT_NE(t, std::string::npos) << line;
+        ASSERT_EQ(std::sscanf(line.c_str() + t, ", %ld in the solver's two layers", &two), 1) << line;
+        EXPECT_GT(halo, 0) << line;
+        EXPECT_EQ(two, 2 * halo) << line;
+        ++lines;
+    }
+    EXPECT_EQ(lines, 4) << "two ranks, two partitions:\n" << report;
+}

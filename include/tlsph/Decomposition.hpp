@@ -41,6 +41,7 @@ struct PartHalo
 {
     long owned = 0;       // particles
     long halo = 0;        // distinct particles of other parts that the owned rows reach
+    long solverHalo = 0;  // the solver's two-layer halo (rankLayout with 2 layers), when counted
     long pairs = 0;       // reference pairs of the owned rows (the self pairs included)
     long remotePairs = 0; // of which reach a halo particle
     double weight = 0.0;  // sum of the owned particles' weights

@@ -3,7 +3,7 @@
 //             [--max-memory BYTES] [--no-plot] [--phase-timers]
 //   tlsph check CASE [--threads N] [--max-memory BYTES] [--write-particles DIR] [--ranks N]
 //   tlsph --version
-//   mpirun -np N tlsph run CASE ...   (many ranks: rank 0 writes the files and the lines)
+//   mpirun -np N tlsph run CASE ...   (many ranks: each writes its rows of the frames and checkpoints, rank 0 the lines)
 // Exit codes: 0 success, 1 bad input or I/O error (one line on stderr), 2 the run went unstable.
 #include "../CaseReader.hpp"
 #include "../CaseRun.hpp"
