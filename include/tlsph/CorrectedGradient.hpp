@@ -19,6 +19,7 @@
 #include <tlsph/SmoothingKernel.hpp>
 
 #include <KokkosBatched_InverseLU_Decl.hpp>
+#include <algorithm>
 #include <KokkosBatched_LU_Decl.hpp>
 #include <KokkosBatched_LU_Serial_Impl.hpp>
 #include <KokkosBatched_SolveLU_Decl.hpp>
@@ -352,13 +353,14 @@ computeCorrectedGradient(ExecutionSpace const& space,
     return out;
 }
 
-// Number of rows whose correction fell back (status != Ok), and the first such row (or -1).
+// Number of rows whose correction fell back (status != Ok), and the first such row (or -1): of
+// the first `rows` rows (< 0: all; a rank counts its owned rows, not the halo rows it keeps).
 template <class ExecutionSpace, class MemorySpace>
-std::pair<int, int> countSingular(ExecutionSpace const& space, CorrectedGradient<MemorySpace> const& cg)
+std::pair<int, int> countSingular(ExecutionSpace const& space, CorrectedGradient<MemorySpace> const& cg, int rows = -1)
 {
     auto status = cg.status;
     int count = 0, first = 0;
-    int const n = int(status.extent(0));
+    int const n = rows < 0 ? int(status.extent(0)) : std::min(rows, int(status.extent(0)));
     if (n == 0)
         return {0, -1};
     Kokkos::parallel_reduce(

@@ -303,6 +303,33 @@ TEST(MpiSolver, ContactWithFrictionBesideAMirrorPlane)
         EXPECT_GT(halo, 0) << "the projectile meets the plate across a cut";
 }
 
+// A 3D plate one particle thick: every particle's moment matrix is singular (coplanar
+// neighbours), and the many-rank setup refuses it naming every particle once (the halo rows a
+// rank keeps are counted by their owners).
+TEST(MpiSolver, SingularCorrectionsAreCountedOnce)
+{
+    auto const pr = problem("singular", "problem: dynamics\n"
+                                        "dimension: 3\n"
+                                        "bodies:\n"
+                                        "  - {name: sheet, shape: box, min: [0.0, 0.0, 0.0], max: [2.0e-3, 1.0e-3, 1.0e-4],\n"
+                                        "     spacing: 1.0e-4, material: ofhc_copper}\n"
+                                        "time: {end_time: 1.0}\n");
+    long const n = long(pr.particles.build<Memory>().numOwned);
+    auto const part = distributeParticles<Memory>(pr.particles.build<Memory>(), pr.settings, MPI_COMM_WORLD);
+    std::string what;
+    try
+    {
+        CaseSolver many(part.particles, pr.bodies, pr.settings, part.halo);
+    }
+    catch (std::exception const& e)
+    {
+        what = e.what();
+    }
+    EXPECT_NE(what.find("the correction matrix of " + std::to_string(n) + " particle(s) is singular"),
+              std::string::npos)
+        << what << " (" << n << " particles)";
+}
+
 // Axisymmetric copper bar on a wall: the axis mirror, the hoop terms.
 TEST(MpiSolver, AxisymmetricTaylorBar)
 {

@@ -223,7 +223,7 @@ void Solver<MemorySpace>::setup()
         reverseReflection_ = Kokkos::View<int*, MemorySpace>();
     }
 
-    auto const [count, first] = countSingular(space, grad_);
+    auto const [count, first] = countSingular(space, grad_, p_.numOwned); // each particle once over the ranks
     long const singular = ranks_.sum(long(count)); // every rank stops, or none
     if (singular > 0)
     {
