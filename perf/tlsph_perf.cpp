@@ -21,6 +21,7 @@
 // then a per-kernel breakdown, the memory per particle, and the bandwidth the step reaches
 // against a STREAM-like triad measured on the same execution space.
 #include "MeshFill.hpp"
+#include "RunRanks.hpp"
 
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/Lattice.hpp>
@@ -382,14 +383,23 @@ std::vector<long> parseList(std::string const& s)
 int main(int argc, char* argv[])
 {
 #ifdef TLSPH_HAVE_MPI
-    MPI_Init(&argc, &argv);
+    // MPI only under a launcher (as the tlsph command); under mpirun -np N: the step on N ranks.
+    bool const mpi = tlsph::startedByMpiLauncher();
+    if (mpi)
+        MPI_Init(&argc, &argv);
     int worldSize = 1;
-    MPI_Comm_size(MPI_COMM_WORLD, &worldSize);
-    bool const ranks = worldSize > 1; // under mpirun -np N: the step on N ranks (runRanks)
+    if (mpi)
+        MPI_Comm_size(MPI_COMM_WORLD, &worldSize);
+    bool const ranks = worldSize > 1; // (runRanks)
     struct Finalize
     {
-        ~Finalize() { MPI_Finalize(); }
-    } finalizeMpi;
+        bool on;
+        ~Finalize()
+        {
+            if (on)
+                MPI_Finalize();
+        }
+    } finalizeMpi{mpi};
 #endif
     std::vector<long> sizes = {1000, 8000, 64000, 216000, 1000000};
     int steps = 20;

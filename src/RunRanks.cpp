@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
 #include <numeric>
@@ -10,6 +11,14 @@
 
 namespace tlsph
 {
+bool startedByMpiLauncher()
+{
+    for (char const* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "MPI_LOCALNRANKS"})
+        if (std::getenv(v) != nullptr)
+            return true;
+    return false;
+}
+
 RunRanks::RunRanks(bool alone)
 {
 #ifdef TLSPH_HAVE_MPI

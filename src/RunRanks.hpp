@@ -26,6 +26,11 @@ namespace tlsph
 // number of ranks wrote it.
 inline constexpr std::size_t fileUnitRows = 1024;
 
+// True when an MPI launcher (mpirun, srun) started this process: its environment names the job's
+// ranks. A plain start runs one rank without MPI_Init (an Open MPI singleton start forks a server,
+// which a file-size limit or a container may not allow).
+bool startedByMpiLauncher();
+
 class RunRanks
 {
   public:

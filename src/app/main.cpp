@@ -9,6 +9,7 @@
 #include "../CaseRun.hpp"
 #include "../GradientStudy.hpp"
 #include "../MemoryLimit.hpp"
+#include "../RunRanks.hpp"
 
 #include <tlsph/BuildInfo.hpp>
 #include <tlsph/KokkosCompat.hpp>
@@ -61,10 +62,7 @@ struct MpiSession
     MpiSession(int& argc, char**& argv)
     {
 #ifdef TLSPH_HAVE_MPI
-        bool launched = false;
-        for (char const* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "MPI_LOCALNRANKS"})
-            launched = launched || std::getenv(v) != nullptr;
-        if (!launched)
+        if (!tlsph::startedByMpiLauncher())
             return;
         MPI_Init(&argc, &argv);
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
