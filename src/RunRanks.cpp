@@ -146,6 +146,24 @@ std::size_t rowWidth(View const& v)
     return w;
 }
 
+// Rows of `width` values: row at[k] of `to` = row k of `from`.
+template <class T>
+void placeRows(T* to, std::vector<T> const& from, std::vector<std::size_t> const& at, std::size_t width)
+{
+    for (std::size_t k = 0; k < at.size(); ++k)
+        std::memcpy(to + at[k] * width, from.data() + k * width, width * sizeof(T));
+}
+
+// Rows of `width` values picked from `from`: row k = from's row rows[k].
+template <class T>
+std::vector<T> pickRows(T const* from, std::vector<std::size_t> const& rows, std::size_t width)
+{
+    std::vector<T> out(rows.size() * width);
+    for (std::size_t k = 0; k < rows.size(); ++k)
+        std::memcpy(out.data() + k * width, from + rows[k] * width, width * sizeof(T));
+    return out;
+}
+
 #ifdef TLSPH_HAVE_MPI
 // The first row of every rank's block (and the total after the last).
 std::vector<std::size_t> blockFirsts(std::size_t total, int size)
@@ -191,24 +209,6 @@ std::vector<T> exchangeAll(std::vector<T> const& values, std::vector<long> const
     out.pop_back();
     if (received)
         *received = from;
-    return out;
-}
-
-// Rows of `width` values: row at[k] of `to` = row k of `from`.
-template <class T>
-void placeRows(T* to, std::vector<T> const& from, std::vector<std::size_t> const& at, std::size_t width)
-{
-    for (std::size_t k = 0; k < at.size(); ++k)
-        std::memcpy(to + at[k] * width, from.data() + k * width, width * sizeof(T));
-}
-
-// Rows of `width` values picked from `from`: row k = from's row rows[k].
-template <class T>
-std::vector<T> pickRows(T const* from, std::vector<std::size_t> const& rows, std::size_t width)
-{
-    std::vector<T> out(rows.size() * width);
-    for (std::size_t k = 0; k < rows.size(); ++k)
-        std::memcpy(out.data() + k * width, from + rows[k] * width, width * sizeof(T));
     return out;
 }
 
@@ -318,6 +318,7 @@ HostParticles RunRanks::toBlock(HostParticles const& owned, std::size_t total) c
 
 SolverState RunRanks::toBlock(SolverState const& mine, std::size_t total) const
 {
+    (void)total; // one rank: every row
 #ifdef TLSPH_HAVE_MPI
     if (!many())
 #endif
