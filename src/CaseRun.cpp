@@ -446,6 +446,188 @@ void say(std::ostream& log, std::string const& line)
 {
     log << line << std::flush; // line-buffered, also when redirected to a file
 }
+
+// The parts of a run's output, each with its role on many ranks (RunRanks): rank 0 writes the
+// lines and the small files, every rank takes part in the sums and writes its block of the rows
+// of the particle files. Every call that writes is collective.
+
+// timeseries.csv: a row of the energies, momenta and probe values (sums over the ranks) at a
+// step, written by rank 0; keeps the energy reference and the largest energy error so far.
+class RunTimeSeries
+{
+  public:
+    RunTimeSeries(RunRanks const& ranks, std::string const& path, std::string const& header, bool resume,
+                  long step, double initialEnergy, double maxError)
+        : initialEnergy_(initialEnergy), maxError_(maxError), lastStep_(step)
+    {
+        if (ranks.root())
+            file_.emplace(resume ? TimeSeriesFile::resume(path, header, step) : TimeSeriesFile::create(path, header));
+    }
+    // The row of the solver's step; returns its energy error.
+    double write(CaseSolver const& solver, ProbeReader const& probes)
+    {
+        auto const e = solver.energy();
+        auto const m = solver.momentum();
+        double const err = energyError(e, initialEnergy_);
+        maxError_ = std::max(maxError_, err);
+        std::string row = fmt::format(
+            "{},{:.12g},{:.6g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.6g}",
+            solver.stepCount(), solver.time(), solver.lastDt(), e.kinetic, e.internal, e.viscous, e.hourglass,
+            e.contact, e.friction, e.fracture, e.external, e.total(), err);
+        for (int d = 0; d < 3; ++d)
+            row += fmt::format(",{:.12g}", m.linear[d]);
+        for (int d = 0; d < 3; ++d)
+            row += fmt::format(",{:.12g}", m.angular[d]);
+        for (double v : probes.read(solver))
+            row += fmt::format(",{:.12g}", v);
+        if (file_)
+            file_->append(row);
+        lastStep_ = solver.stepCount();
+        return err;
+    }
+    void flush()
+    {
+        if (file_)
+            file_->flush();
+    }
+    double initialEnergy() const { return initialEnergy_; }
+    double maxError() const { return maxError_; }
+    long lastStep() const { return lastStep_; }
+
+  private:
+    std::optional<TimeSeriesFile> file_; // rank 0's
+    double initialEnergy_, maxError_;
+    long lastStep_;
+};
+
+// The particle frames (OutputParticles.hpp): every rank writes its block of the rows; rank 0
+// keeps the list of frames and the XDMF index (a restart in place adopts the frames up to its
+// step there).
+class RunFrames
+{
+  public:
+    RunFrames(RunRanks const& ranks, std::string const& dir, std::vector<std::string> const& fields, bool adopt,
+              long step, std::size_t particles)
+        : ranks_(ranks), out_(dir, fields), rows_(ranks.block(particles)), particles_(particles)
+    {
+        if (ranks.root() && adopt)
+            out_.adoptExisting(step);
+        // Every rank takes the same branches on it (they write collectively).
+        lastStep_ = ranks.fromRoot(out_.frames().empty() ? -1 : out_.frames().back().step);
+    }
+    void write(CaseSolver const& solver)
+    {
+        out_.write(block(solver), rows_, solver.stepCount(), solver.time(), ranks_);
+        lastStep_ = solver.stepCount();
+    }
+    // This rank's rows of a particle file: the particles of every rank with global ids in its block.
+    Rows rows() const { return rows_; }
+    HostParticles block(CaseSolver const& solver) const
+    {
+        return ranks_.toBlock(ownedOnHost(solver.particles()), particles_);
+    }
+    long lastStep() const { return lastStep_; } // -1: none
+    std::size_t count() const { return out_.frames().size(); } // rank 0's
+
+  private:
+    RunRanks const& ranks_;
+    ParticleOutput out_;
+    Rows rows_;
+    std::size_t particles_;
+    long lastStep_ = -1;
+};
+
+// The checkpoints (Checkpoint.hpp): every rank writes its block of the rows; rank 0 keeps the
+// newest `keep`.
+class RunCheckpoints
+{
+  public:
+    RunCheckpoints(RunRanks const& ranks, std::string dir, int keep, std::string caseFile, std::string physics)
+        : ranks_(ranks), dir_(std::move(dir)), keep_(keep), caseFile_(std::move(caseFile)), physics_(std::move(physics))
+    {
+    }
+    void write(CaseSolver const& solver, RunFrames const& frames, RunTimeSeries& series)
+    {
+        series.flush(); // the rows up to the checkpoint are on disk with it
+        Checkpoint ck;
+        ck.rows = frames.rows();
+        ck.particles = frames.block(solver);
+        ck.counters = solver.counters();
+        ck.solver = ranks_.toBlock(solver.state(), ck.rows.total);
+        ck.extras = {{"initial_energy", series.initialEnergy()}, {"max_energy_error", series.maxError()}};
+        ck.caseFile = caseFile_;
+        ck.physics = physics_;
+        last_ = path(solver.stepCount());
+        writeCheckpoint(last_, ck, ranks_);
+        if (ranks_.root())
+            pruneCheckpoints(dir_, keep_);
+    }
+    bool wrote(long step) const { return last_ == path(step); }
+    std::string const& last() const { return last_; }
+
+  private:
+    std::string path(long step) const { return (fs::path(dir_) / checkpointName(step)).string(); }
+    RunRanks const& ranks_;
+    std::string dir_;
+    int keep_;
+    std::string caseFile_, physics_;
+    std::string last_;
+};
+
+// Progress lines, rank 0's: one line rewritten in place on a terminal, else a line every tenth of
+// the run (and every 30 s).
+class RunProgress
+{
+  public:
+    RunProgress(bool on, bool terminal, std::ostream& log, double endTime, double startTime)
+        : on_(on), terminal_(terminal), log_(log), endTime_(endTime), startTime_(startTime)
+    {
+    }
+    void show(CaseSolver const& solver, double energyError, bool force)
+    {
+        if (!on_)
+            return;
+        double const el = wall_.seconds();
+        double const frac = std::min(1.0, solver.time() / endTime_);
+        double const eta =
+            solver.time() > startTime_ ? el / (solver.time() - startTime_) * (endTime_ - solver.time()) : NAN;
+        std::string const line = fmt::format("step {} | t {:.4e} s ({:5.1f}%) | dt {:.3e} s | "
+                                             "elapsed {} | ETA {} | energy error {:.2e}",
+                                             solver.stepCount(), solver.time(), 100 * frac, solver.lastDt(), human(el),
+                                             human(eta), energyError);
+        if (terminal_)
+        {
+            if (force || el - lastPrint_ > 0.2)
+            {
+                std::cout << "\r" << line << "   " << std::flush;
+                lastPrint_ = el;
+            }
+        }
+        else if ((force && solver.stepCount() != lastPrintedStep_) || frac >= nextFraction_ || el - lastPrint_ > 30.0)
+        {
+            say(log_, line + "\n");
+            lastPrint_ = el;
+            lastPrintedStep_ = solver.stepCount(); // the closing call does not repeat the last line
+            while (nextFraction_ <= frac)
+                nextFraction_ += 0.1;
+        }
+    }
+    void finish() const
+    {
+        if (terminal_)
+            std::cout << "\n";
+    }
+    double elapsed() const { return wall_.seconds(); }
+
+  private:
+    bool on_, terminal_;
+    std::ostream& log_;
+    double endTime_, startTime_;
+    Kokkos::Timer wall_;
+    double lastPrint_ = -1e9;
+    long lastPrintedStep_ = -1;
+    double nextFraction_ = 0.1;
+};
 } // namespace
 
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
@@ -591,15 +773,10 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                                  "stays\n",
                                  f));
 
-    ParticleOutput frames(dir, c.output.fields);
-    std::string const header = csvHeader(c);
-    std::string const tsPath = (fs::path(dir) / timeseriesFile).string();
-    std::optional<TimeSeriesFile> ts; // rank 0's
-    if (ranks.root() && continueInPlace)
-        frames.adoptExisting(solver.stepCount());
-    if (ranks.root())
-        ts.emplace(continueInPlace ? TimeSeriesFile::resume(tsPath, header, solver.stepCount())
-                                   : TimeSeriesFile::create(tsPath, header));
+    RunFrames frames(ranks, dir, c.output.fields, continueInPlace, solver.stepCount(), std::size_t(n));
+    RunTimeSeries series(ranks, (fs::path(dir) / timeseriesFile).string(), csvHeader(c), continueInPlace,
+                         solver.stepCount(), e0, maxError);
+    RunCheckpoints checkpoints(ranks, dir, c.checkpoint.keep, fs::absolute(c.file).string(), physics);
 
     // Probe metadata for the plots.
     if (ranks.root())
@@ -632,113 +809,25 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         writeFileAtomically((fs::path(dir) / "probes.json").string(), pj.dump(2) + "\n");
     }
 
-    auto writeRow = [&]()
-    {
-        auto const e = solver.energy();
-        auto const m = solver.momentum();
-        double const err = energyError(e, e0);
-        maxError = std::max(maxError, err);
-        std::string row = fmt::format(
-            "{},{:.12g},{:.6g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.6g}",
-            solver.stepCount(), solver.time(), solver.lastDt(), e.kinetic, e.internal, e.viscous,
-            e.hourglass, e.contact, e.friction, e.fracture, e.external, e.total(), err);
-        for (int d = 0; d < 3; ++d)
-            row += fmt::format(",{:.12g}", m.linear[d]);
-        for (int d = 0; d < 3; ++d)
-            row += fmt::format(",{:.12g}", m.angular[d]);
-        for (double v : probes.read(solver))
-            row += fmt::format(",{:.12g}", v);
-        if (ts)
-            ts->append(row);
-        return err;
-    };
-    auto flushTimeSeries = [&]()
-    {
-        if (ts)
-            ts->flush();
-    };
-    // This rank's block of the rows of a file: the particles of every rank with global ids in it
-    // (a collective call).
-    Rows const fileRows = ranks.block(std::size_t(n));
-    auto particleBlock = [&]()
-    { return ranks.toBlock(ownedOnHost(std::as_const(solver).particles()), std::size_t(n)); };
-    std::string lastCheckpoint;
-    auto writeCheckpointNow = [&]()
-    {
-        flushTimeSeries();
-        Checkpoint ck;
-        ck.rows = fileRows;
-        ck.particles = particleBlock();
-        ck.counters = solver.counters();
-        ck.solver = ranks.toBlock(solver.state(), std::size_t(n));
-        ck.extras = {{"initial_energy", e0}, {"max_energy_error", maxError}};
-        ck.caseFile = fs::absolute(c.file).string();
-        ck.physics = physics;
-        lastCheckpoint = (fs::path(dir) / checkpointName(solver.stepCount())).string();
-        writeCheckpoint(lastCheckpoint, ck, ranks);
-        if (ranks.root())
-            pruneCheckpoints(dir, c.checkpoint.keep);
-    };
-    auto writeFrame = [&]() { frames.write(particleBlock(), fileRows, solver.stepCount(), solver.time(), ranks); };
-
     auto index = [](double t, double interval)
     { return interval > 0.0 ? long(std::floor(t / interval)) : 0L; };
     long lastOutput = index(solver.time(), c.output.interval);
     long lastRow = index(solver.time(), c.output.timeseriesInterval);
-    // Rank 0 holds the frames (a restart in place adopted them): every rank must take the same
-    // branches below, which write files collectively.
-    long lastFrameStep = ranks.fromRoot(frames.frames().empty() ? -1 : frames.frames().back().step);
-    long lastRowStep = solver.stepCount();
+    double lastErr = 0.0;
     if (restartFile.empty())
     {
-        writeRow();
-        writeFrame();
-        lastFrameStep = 0;
+        series.write(solver, probes);
+        frames.write(solver);
     }
-    flushTimeSeries();
+    series.flush();
     folderGuard.keep();
 
     say(log, fmt::format("{}: {} bod{}, {} particles, {}D; output in {}\n", c.file, c.bodies.size(),
                          c.bodies.size() == 1 ? "y" : "ies", n, c.dim, dir));
 
     bool const terminal = ranks.root() && options.progress && isatty(fileno(stdout)) && options.log == nullptr;
-    Kokkos::Timer wall;
-    double lastPrint = -1e9;
-    long lastPrintedStep = -1;
-    double const tStart = solver.time();
+    RunProgress progress(options.progress && ranks.root(), terminal, log, c.endTime, solver.time());
     long const stepStart = solver.stepCount();
-    double nextLogFraction = 0.1;
-    double lastErr = 0.0;
-    auto progress = [&](bool force)
-    {
-        if (!options.progress || !ranks.root())
-            return;
-        double const el = wall.seconds();
-        double const frac = std::min(1.0, solver.time() / c.endTime);
-        double const eta = solver.time() > tStart
-                               ? el / (solver.time() - tStart) * (c.endTime - solver.time())
-                               : NAN;
-        std::string const line = fmt::format("step {} | t {:.4e} s ({:5.1f}%) | dt {:.3e} s | "
-                                             "elapsed {} | ETA {} | energy error {:.2e}",
-                                             solver.stepCount(), solver.time(), 100 * frac,
-                                             solver.lastDt(), human(el), human(eta), lastErr);
-        if (terminal)
-        {
-            if (force || el - lastPrint > 0.2)
-            {
-                std::cout << "\r" << line << "   " << std::flush;
-                lastPrint = el;
-            }
-        }
-        else if ((force && solver.stepCount() != lastPrintedStep) || frac >= nextLogFraction || el - lastPrint > 30.0)
-        {
-            say(log, line + "\n");
-            lastPrint = el;
-            lastPrintedStep = solver.stepCount(); // the closing call does not repeat the last line
-            while (nextLogFraction <= frac)
-                nextLogFraction += 0.1;
-        }
-    };
 
     RunSummary summary;
     summary.status = "finished";
@@ -747,7 +836,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         if (options.abortAfterSteps >= 0 &&
             solver.stepCount() - stepStart >= options.abortAfterSteps)
         {
-            flushTimeSeries();
+            series.flush();
             summary.status = "aborted";
             summary.steps = solver.stepCount();
             summary.outputDirectory = dir;
@@ -778,27 +867,24 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                 "run went unstable at step {} (t = {:.6g} s): {}, particle {} (global id {}{}) "
                 "of body {} '{}'; the last good output is step {}",
                 st.step, st.time, what, st.particle, st.gid, st.rank >= 0 ? fmt::format(", rank {}", st.rank) : "",
-                st.body, bodyName, lastFrameStep);
+                st.body, bodyName, frames.lastStep());
             summary.exitCode = 2;
             break;
         }
         long const step = solver.stepCount();
-        if (c.output.timeseriesInterval <= 0.0 ||
-            index(solver.time(), c.output.timeseriesInterval) > lastRow)
+        if (c.output.timeseriesInterval <= 0.0 || index(solver.time(), c.output.timeseriesInterval) > lastRow)
         {
-            lastErr = writeRow();
+            lastErr = series.write(solver, probes);
             lastRow = index(solver.time(), c.output.timeseriesInterval);
-            lastRowStep = step;
         }
         if (index(solver.time(), c.output.interval) > lastOutput)
         {
-            writeFrame();
+            frames.write(solver);
             lastOutput = index(solver.time(), c.output.interval);
-            lastFrameStep = step;
         }
         if (c.checkpoint.interval > 0 && step % c.checkpoint.interval == 0)
-            writeCheckpointNow();
-        progress(false);
+            checkpoints.write(solver, frames, series);
+        progress.show(solver, lastErr, false);
         // mpirun forwards a signal to every rank, not at the same instant: they agree on it.
         int const sig = ranks.many() ? ranks.max(signals.received()) : signals.received();
         if (sig != 0)
@@ -815,21 +901,20 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     {
         if (summary.status == "finished" && solver.time() < c.endTime)
             summary.status = "max_steps";
-        if (lastRowStep != solver.stepCount())
-            lastErr = writeRow();
-        if (lastFrameStep != solver.stepCount())
-            writeFrame();
-        if (lastCheckpoint != (fs::path(dir) / checkpointName(solver.stepCount())).string())
-            writeCheckpointNow();
+        if (series.lastStep() != solver.stepCount())
+            lastErr = series.write(solver, probes);
+        if (frames.lastStep() != solver.stepCount())
+            frames.write(solver);
+        if (!checkpoints.wrote(solver.stepCount()))
+            checkpoints.write(solver, frames, series);
         if (summary.status == "interrupted")
-            summary.message += fmt::format("; wrote {}; resume with: tlsph run {} --restart {}",
-                                           lastCheckpoint, c.file, dir);
+            summary.message += fmt::format("; wrote {}; resume with: tlsph run {} --restart {}", checkpoints.last(),
+                                           c.file, dir);
     }
-    flushTimeSeries();
-    progress(true);
-    if (terminal)
-        std::cout << "\n";
-    double const elapsed = wall.seconds();
+    series.flush();
+    progress.show(solver, lastErr, true);
+    progress.finish();
+    double const elapsed = progress.elapsed();
 
     summary.particles = n;
     summary.steps = solver.stepCount();
@@ -838,8 +923,8 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     summary.wallTime = elapsed;
     summary.particleStepsPerSecond = elapsed > 0 ? double(n) * summary.stepsThisRun / elapsed : 0.0;
     auto const finalEnergy = solver.energy(); // a collective call
-    summary.energyError = energyError(finalEnergy, e0);
-    summary.maxEnergyError = std::max(maxError, summary.energyError);
+    summary.energyError = energyError(finalEnergy, series.initialEnergy());
+    summary.maxEnergyError = std::max(series.maxError(), summary.energyError);
     summary.outputDirectory = dir;
     if (!ranks.root())
         return summary;
@@ -876,7 +961,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     j["threads"] = Kokkos::DefaultExecutionSpace().concurrency();
     j["ranks"] = ranks.size();
     j["execution_space"] = Kokkos::DefaultExecutionSpace::name();
-    j["output_frames"] = frames.frames().size();
+    j["output_frames"] = frames.count();
     if (c.contact.present)
         j["contact"] = c.contact.enabled ? "particle_to_particle" : "disabled";
     auto const& tm = solver.timers();
