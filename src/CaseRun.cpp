@@ -630,6 +630,73 @@ class RunProgress
 };
 } // namespace
 
+namespace
+{
+// A restart: the checkpoint's state in the solver, each rank its own rows and its halo's, fetched
+// from the ranks whose blocks of the file hold them (collective). Refuses a checkpoint of other
+// physics or of other particles. Returns the checkpoint's counters and the runner's scalars.
+Checkpoint restoreCheckpoint(std::string const& restartFile, DynamicsCase const& c, std::string const& physics,
+                             long n, CaseSolver& solver, RunRanks const& ranks)
+{
+    auto ck = readCheckpoint(restartFile, ranks); // each rank its block of the rows
+    auto const changes = physicsDifferences(ck.physics, physics);
+    if (!changes.empty())
+    {
+        std::string list;
+        for (std::size_t k = 0; k < changes.size() && k < 8; ++k)
+            list += (k ? "; " : "") + changes[k];
+        if (changes.size() > 8)
+            list += fmt::format("; and {} more", changes.size() - 8);
+        std::string may;
+        for (auto const& k : restartMayChange())
+            may += (may.empty() ? "" : ", ") + k;
+        throw std::runtime_error(fmt::format(
+            "checkpoint '{}' was written for other physics than '{}' sets: {}. A restart may "
+            "change only {}; run the changed case from the start (without --restart)",
+            restartFile, c.file, list, may));
+    }
+    if (long(ck.rows.total) != n)
+        throw std::runtime_error(fmt::format("checkpoint '{}' holds {} particles, the case builds {}", restartFile,
+                                             ck.rows.total, n));
+    // Every rank its own rows and its halo's, from the ranks whose blocks hold them; its owned
+    // rows are compared with what it built.
+    auto const& built = std::as_const(solver).particles();
+    std::size_t const rowsHere =
+        std::size_t(built.numOwned + (ranks.many() ? solver.ranks().halo().particles : 0));
+    auto const gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), built.gid);
+    std::vector<GlobalId> const wanted(gid.data(), gid.data() + rowsHere);
+    auto const saved = ranks.fetch(ck.particles, ck.rows, wanted);
+    std::string refused;
+    try
+    {
+        checkSameReference(ownedOnHost(built), saved, restartFile);
+    }
+    catch (std::exception const& e)
+    {
+        refused = e.what();
+    }
+    refused = ranks.firstError(refused);
+    if (!refused.empty())
+        throw std::runtime_error(refused);
+    restoreRows(saved, solver.particles());
+    std::vector<long> state(wanted.begin(), wanted.end());
+    std::sort(state.begin(), state.end());
+    auto const savedState = ranks.fetch(ck.solver, ck.rows, state);
+    solver.restoreCounters(ck.counters);
+    try
+    {
+        solver.restoreState(savedState);
+    }
+    catch (std::exception const& e)
+    {
+        throw std::runtime_error("checkpoint '" + restartFile + "': " + e.what());
+    }
+    ck.particles = HostParticles(); // the rows are in the solver now
+    ck.solver = SolverState();
+    return ck;
+}
+} // namespace
+
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 {
     // Under mpirun every rank runs this: rank 0 writes the files and the lines (RunRanks).
@@ -691,59 +758,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         checkInitialTimeStep(c, solver, ranks);
     else
     {
-        auto const ck = readCheckpoint(restartFile, ranks); // each rank its block of the rows
-        auto const changes = physicsDifferences(ck.physics, physics);
-        if (!changes.empty())
-        {
-            std::string list;
-            for (std::size_t k = 0; k < changes.size() && k < 8; ++k)
-                list += (k ? "; " : "") + changes[k];
-            if (changes.size() > 8)
-                list += fmt::format("; and {} more", changes.size() - 8);
-            std::string may;
-            for (auto const& k : restartMayChange())
-                may += (may.empty() ? "" : ", ") + k;
-            throw std::runtime_error(fmt::format(
-                "checkpoint '{}' was written for other physics than '{}' sets: {}. A restart may "
-                "change only {}; run the changed case from the start (without --restart)",
-                restartFile, c.file, list, may));
-        }
-        if (long(ck.rows.total) != n)
-            throw std::runtime_error(fmt::format("checkpoint '{}' holds {} particles, the case builds {}", restartFile,
-                                                 ck.rows.total, n));
-        // Every rank its own rows and its halo's, from the ranks whose blocks hold them; its owned
-        // rows are compared with what it built.
-        auto const& built = std::as_const(solver).particles();
-        std::size_t const rowsHere =
-            std::size_t(built.numOwned + (ranks.many() ? solver.ranks().halo().particles : 0));
-        auto const gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), built.gid);
-        std::vector<GlobalId> const wanted(gid.data(), gid.data() + rowsHere);
-        auto const saved = ranks.fetch(ck.particles, ck.rows, wanted);
-        std::string refused;
-        try
-        {
-            checkSameReference(ownedOnHost(built), saved, restartFile);
-        }
-        catch (std::exception const& e)
-        {
-            refused = e.what();
-        }
-        refused = ranks.firstError(refused);
-        if (!refused.empty())
-            throw std::runtime_error(refused);
-        restoreRows(saved, solver.particles());
-        std::vector<long> state(wanted.begin(), wanted.end());
-        std::sort(state.begin(), state.end());
-        auto const savedState = ranks.fetch(ck.solver, ck.rows, state);
-        solver.restoreCounters(ck.counters);
-        try
-        {
-            solver.restoreState(savedState);
-        }
-        catch (std::exception const& e)
-        {
-            throw std::runtime_error("checkpoint '" + restartFile + "': " + e.what());
-        }
+        auto const ck = restoreCheckpoint(restartFile, c, physics, n, solver, ranks);
         e0 = ck.extras.count("initial_energy") ? ck.extras.at("initial_energy") : e0;
         maxError = ck.extras.count("max_energy_error") ? ck.extras.at("max_energy_error") : 0.0;
         say(log, fmt::format("restart from {} (step {}, t = {:.6g} s)\n", restartFile,
