@@ -697,6 +697,59 @@ Checkpoint restoreCheckpoint(std::string const& restartFile, DynamicsCase const&
 }
 } // namespace
 
+namespace
+{
+// summary.json of a finished (or stopped) run: rank 0's.
+void writeRunSummary(std::string const& dir, DynamicsCase const& c, RunSummary const& summary, long n,
+                     std::string const& restartFile, EnergyBalance const& finalEnergy, CaseSolver const& solver,
+                     int ranks, std::size_t frames)
+{
+    nlohmann::json j;
+    j["case"] = fs::absolute(c.file).string();
+    j["status"] = summary.status;
+    j["exit_code"] = summary.exitCode;
+    if (!summary.message.empty())
+        j["message"] = summary.message;
+    j["dimension"] = c.dim;
+    j["particles"] = n;
+    j["bodies"] = nlohmann::json::array();
+    for (auto const& b : c.bodies)
+        j["bodies"].push_back(b.name);
+    j["steps"] = summary.steps;
+    j["steps_this_run"] = summary.stepsThisRun;
+    j["restarted_from"] = restartFile;
+    j["final_time"] = summary.finalTime;
+    j["end_time"] = c.endTime;
+    j["wall_time_s"] = summary.wallTime;
+    j["particle_steps_per_second"] = summary.particleStepsPerSecond;
+    j["energy_error"] = summary.energyError;
+    j["max_energy_error"] = summary.maxEnergyError;
+    j["energy_error_definition"] =
+        "|E - E0| / max(|E0|, kinetic + internal, |external work|), E = kinetic + "
+        "internal + hourglass + contact + friction + fracture - external";
+    {
+        auto const& e = finalEnergy; // the final terms of the balance [J]
+        j["energy"] = {{"kinetic", e.kinetic},     {"internal", e.internal}, {"hourglass", e.hourglass},
+                       {"contact", e.contact},     {"friction", e.friction}, {"fracture", e.fracture},
+                       {"external", e.external}};
+    }
+    j["threads"] = Kokkos::DefaultExecutionSpace().concurrency();
+    j["ranks"] = ranks;
+    j["execution_space"] = Kokkos::DefaultExecutionSpace::name();
+    j["output_frames"] = frames;
+    if (c.contact.present)
+        j["contact"] = c.contact.enabled ? "particle_to_particle" : "disabled";
+    auto const& tm = solver.timers();
+    // The reference build always; the phases only when they were timed (fenced: slower).
+    j["timers_s"] = {{"neighbors", tm.neighbors}};
+    if (solver.settings().timePhases)
+        j["timers_s"].update({{"kick_drift", tm.kickDrift}, {"kinematics_stress", tm.kinematicsStress},
+                              {"force_kick", tm.forceKick}, {"contact", tm.contact}, {"ghosts", tm.ghosts},
+                              {"pair_breaking", tm.pairBreaking}});
+    writeFileAtomically((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
+}
+} // namespace
+
 RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 {
     // Under mpirun every rank runs this: rank 0 writes the files and the lines (RunRanks).
@@ -944,49 +997,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     if (!ranks.root())
         return summary;
 
-    nlohmann::json j;
-    j["case"] = fs::absolute(c.file).string();
-    j["status"] = summary.status;
-    j["exit_code"] = summary.exitCode;
-    if (!summary.message.empty())
-        j["message"] = summary.message;
-    j["dimension"] = c.dim;
-    j["particles"] = n;
-    j["bodies"] = nlohmann::json::array();
-    for (auto const& b : c.bodies)
-        j["bodies"].push_back(b.name);
-    j["steps"] = summary.steps;
-    j["steps_this_run"] = summary.stepsThisRun;
-    j["restarted_from"] = restartFile;
-    j["final_time"] = summary.finalTime;
-    j["end_time"] = c.endTime;
-    j["wall_time_s"] = summary.wallTime;
-    j["particle_steps_per_second"] = summary.particleStepsPerSecond;
-    j["energy_error"] = summary.energyError;
-    j["max_energy_error"] = summary.maxEnergyError;
-    j["energy_error_definition"] =
-        "|E - E0| / max(|E0|, kinetic + internal, |external work|), E = kinetic + "
-        "internal + hourglass + contact + friction + fracture - external";
-    {
-        auto const& e = finalEnergy; // the final terms of the balance [J]
-        j["energy"] = {{"kinetic", e.kinetic},     {"internal", e.internal}, {"hourglass", e.hourglass},
-                       {"contact", e.contact},     {"friction", e.friction}, {"fracture", e.fracture},
-                       {"external", e.external}};
-    }
-    j["threads"] = Kokkos::DefaultExecutionSpace().concurrency();
-    j["ranks"] = ranks.size();
-    j["execution_space"] = Kokkos::DefaultExecutionSpace::name();
-    j["output_frames"] = frames.count();
-    if (c.contact.present)
-        j["contact"] = c.contact.enabled ? "particle_to_particle" : "disabled";
-    auto const& tm = solver.timers();
-    // The reference build always; the phases only when they were timed (fenced: slower).
-    j["timers_s"] = {{"neighbors", tm.neighbors}};
-    if (solver.settings().timePhases)
-        j["timers_s"].update({{"kick_drift", tm.kickDrift}, {"kinematics_stress", tm.kinematicsStress},
-                              {"force_kick", tm.forceKick}, {"contact", tm.contact}, {"ghosts", tm.ghosts},
-                              {"pair_breaking", tm.pairBreaking}});
-    writeFileAtomically((fs::path(dir) / "summary.json").string(), j.dump(2) + "\n");
+    writeRunSummary(dir, c, summary, n, restartFile, finalEnergy, solver, ranks.size(), frames.count());
 
     say(log, fmt::format(
         "{}: {} steps ({} this run) to t = {:.6g} s in {} ({:.3g} particle-steps/s), energy error "
