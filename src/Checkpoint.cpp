@@ -219,12 +219,33 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks cons
 {
     Rows const rows = c.rows.total > 0 ? c.rows : Rows::all(std::size_t(c.particles.numOwned));
     std::string const tmp = path + ".tmp";
+    // The shapes of this rank's block, checked on every rank before the file exists (a rank that
+    // stopped alone would leave the others in a collective call).
+    bool const pairList = ranks.max(int(!c.solver.rowLength.empty())) != 0; // a block may hold no rows
+    bool const integrity = ranks.max(int(!c.solver.pairIntegrity.empty())) != 0;
     std::string error;
+    if (std::size_t(c.particles.numOwned) != rows.count)
+        error = "the particles hold " + std::to_string(c.particles.numOwned) + " rows, not " + std::to_string(rows.count);
+    for (auto const& field : c.solver.fields)
+        if (field.values.size() != rows.count * std::size_t(field.components))
+            error = "solver field '" + field.name + "' has the wrong size";
+    long pairsHere = 0;
+    if (pairList && c.solver.rowLength.size() != rows.count)
+        error = "the pair list has " + std::to_string(c.solver.rowLength.size()) + " rows, not " +
+                std::to_string(rows.count);
+    else if (pairList)
+    {
+        for (long length : c.solver.rowLength)
+            pairsHere += length;
+        if (c.solver.pairMask.size() != std::size_t(pairsHere) ||
+            (integrity && c.solver.pairIntegrity.size() != std::size_t(pairsHere)))
+            error = "the pair mask or integrity does not match the rows' lengths";
+    }
+    error = ranks.firstError(error);
+    if (!error.empty())
+        throw std::runtime_error("could not write checkpoint '" + path + "': " + error);
     try
     {
-        if (std::size_t(c.particles.numOwned) != rows.count)
-            throw std::runtime_error("the particles hold " + std::to_string(c.particles.numOwned) + " rows, not " +
-                                     std::to_string(rows.count));
         auto f = Hdf5File::create(tmp, ranks.fileComm());
         f.attribute("format", std::string("tlsph checkpoint"));
         f.attribute("format_version", long(formatVersion));
@@ -266,28 +287,17 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks cons
         for (auto const& field : c.solver.fields)
         {
             std::size_t const w = std::size_t(field.components);
-            if (field.values.size() != rows.count * w)
-                throw std::runtime_error("solver field '" + field.name + "' has the wrong size");
             writeChecked(f, "solver_" + field.name, field.values.data(), rows, {w}, unitEnds(rows.count, w), ranks);
             fields += (fields.empty() ? "" : ",") + field.name;
         }
         f.attribute("solver_fields", fields);
-        // A rank's block may hold no rows: the pair list is there if any rank has one.
-        bool const pairList = ranks.max(int(!c.solver.rowLength.empty())) != 0;
-        bool const integrity = ranks.max(int(!c.solver.pairIntegrity.empty())) != 0;
         f.attribute("pair_list", long(pairList));
         long integrityPairs = 0;
         if (pairList)
         {
-            if (c.solver.rowLength.size() != rows.count)
-                throw std::runtime_error("the pair list has " + std::to_string(c.solver.rowLength.size()) +
-                                         " rows, not " + std::to_string(rows.count));
             std::vector<std::int64_t> const length(c.solver.rowLength.begin(), c.solver.rowLength.end());
             writeChecked(f, "pair_row_length", length.data(), rows, {}, unitEnds(rows.count, 1), ranks);
             auto const pairs = pairRows(c.solver.rowLength, rows.count, ranks);
-            if (c.solver.pairMask.size() != pairs.rows.count ||
-                (integrity && c.solver.pairIntegrity.size() != pairs.rows.count))
-                throw std::runtime_error("the pair mask or integrity does not match the rows' lengths");
             std::vector<int> const mask(c.solver.pairMask.begin(), c.solver.pairMask.end());
             writeChecked(f, "pair_mask", mask.data(), pairs.rows, {}, unitEnds(pairs.start), ranks);
             f.attribute("pair_integrity", long(integrity));

@@ -92,6 +92,23 @@ struct Transfer
     Transfer& operator=(Transfer const&) = delete;
 };
 
+// A transfer's status, the same on every rank of a communicator's file (a rank that failed alone
+// must not leave the others in the next collective call).
+herr_t agreed(herr_t status, FileComm comm)
+{
+#ifdef TLSPH_HAVE_MPI
+    if (comm != MPI_COMM_NULL)
+    {
+        int failed = status < 0;
+        MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
+        return failed ? -1 : 0;
+    }
+#else
+    (void)comm;
+#endif
+    return status;
+}
+
 // The file space of a dataset with this process's rows selected, and the matching memory space.
 struct Selection
 {
@@ -124,7 +141,7 @@ struct Selection
 };
 
 template <class T>
-void writeData(hid_t file, bool parallel, std::string const& path, std::string const& name, T const* data,
+void writeData(hid_t file, FileComm comm, std::string const& path, std::string const& name, T const* data,
                Rows rows, std::vector<std::size_t> const& dims)
 {
     std::vector<hsize_t> d(dims.begin(), dims.end());
@@ -137,9 +154,9 @@ void writeData(hid_t file, bool parallel, std::string const& path, std::string c
         if (product(dims) > 0) // the same on every rank: an empty dataset is not transferred
         {
             Selection const sel(space, rows, dims);
-            Transfer const xfer(parallel);
+            Transfer const xfer(comm != oneProcess);
             T const dummy{};
-            status = H5Dwrite(set, memType<T>(), sel.memory, sel.file, xfer.id, data ? data : &dummy);
+            status = agreed(H5Dwrite(set, memType<T>(), sel.memory, sel.file, xfer.id, data ? data : &dummy), comm);
         }
         H5Dclose(set);
     }
@@ -149,7 +166,7 @@ void writeData(hid_t file, bool parallel, std::string const& path, std::string c
 }
 
 template <class T>
-void readData(hid_t file, bool parallel, std::string const& path, std::string const& name, T* data, Rows rows,
+void readData(hid_t file, FileComm comm, std::string const& path, std::string const& name, T* data, Rows rows,
               std::vector<std::size_t> const& dims)
 {
     hid_t const set = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
@@ -161,9 +178,9 @@ void readData(hid_t file, bool parallel, std::string const& path, std::string co
         hid_t const space = H5Dget_space(set);
         {
             Selection const sel(space, rows, dims);
-            Transfer const xfer(parallel);
+            Transfer const xfer(comm != oneProcess);
             T dummy{};
-            status = H5Dread(set, memType<T>(), sel.memory, sel.file, xfer.id, data ? data : &dummy);
+            status = agreed(H5Dread(set, memType<T>(), sel.memory, sel.file, xfer.id, data ? data : &dummy), comm);
         }
         H5Sclose(space);
     }
@@ -241,8 +258,9 @@ Hdf5File Hdf5File::create(std::string const& path, FileComm comm)
     hid_t const id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id);
     if (id < 0)
         fail(path, "could not create the file");
-    Hdf5File f(id, path, access.parallel());
+    Hdf5File f(id, path);
     f.rank_ = access.rank;
+    f.comm_ = access.parallel() ? comm : oneProcess;
     return f;
 }
 
@@ -253,13 +271,14 @@ Hdf5File Hdf5File::openReadOnly(std::string const& path, FileComm comm)
     hid_t const id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, access.id);
     if (id < 0)
         fail(path, "could not open the file (missing, truncated or not HDF5)");
-    Hdf5File f(id, path, access.parallel());
+    Hdf5File f(id, path);
     f.rank_ = access.rank;
+    f.comm_ = access.parallel() ? comm : oneProcess;
     return f;
 }
 
 Hdf5File::Hdf5File(Hdf5File&& o) noexcept
-    : id_(o.id_), parallel_(o.parallel_), rank_(o.rank_), path_(std::move(o.path_))
+    : id_(o.id_), rank_(o.rank_), comm_(o.comm_), path_(std::move(o.path_))
 {
     o.id_ = -1;
 }
@@ -300,28 +319,28 @@ std::vector<std::size_t> rowsShape(Rows rows, std::vector<std::size_t> const& ro
 
 void Hdf5File::write(std::string const& name, double const* data, std::vector<std::size_t> const& dims)
 {
-    writeData(hid_t(id_), parallel_, path_, name, data, wholeFromRoot(dims, rank_), dims);
+    writeData(hid_t(id_), comm_, path_, name, data, wholeFromRoot(dims, rank_), dims);
 }
 void Hdf5File::write(std::string const& name, int const* data, std::vector<std::size_t> const& dims)
 {
-    writeData(hid_t(id_), parallel_, path_, name, data, wholeFromRoot(dims, rank_), dims);
+    writeData(hid_t(id_), comm_, path_, name, data, wholeFromRoot(dims, rank_), dims);
 }
 void Hdf5File::write(std::string const& name, std::int64_t const* data, std::vector<std::size_t> const& dims)
 {
-    writeData(hid_t(id_), parallel_, path_, name, data, wholeFromRoot(dims, rank_), dims);
+    writeData(hid_t(id_), comm_, path_, name, data, wholeFromRoot(dims, rank_), dims);
 }
 void Hdf5File::writeRows(std::string const& name, double const* data, Rows rows, std::vector<std::size_t> const& row)
 {
-    writeData(hid_t(id_), parallel_, path_, name, data, rows, rowsShape(rows, row));
+    writeData(hid_t(id_), comm_, path_, name, data, rows, rowsShape(rows, row));
 }
 void Hdf5File::writeRows(std::string const& name, int const* data, Rows rows, std::vector<std::size_t> const& row)
 {
-    writeData(hid_t(id_), parallel_, path_, name, data, rows, rowsShape(rows, row));
+    writeData(hid_t(id_), comm_, path_, name, data, rows, rowsShape(rows, row));
 }
 void Hdf5File::writeRows(std::string const& name, std::int64_t const* data, Rows rows,
                          std::vector<std::size_t> const& row)
 {
-    writeData(hid_t(id_), parallel_, path_, name, data, rows, rowsShape(rows, row));
+    writeData(hid_t(id_), comm_, path_, name, data, rows, rowsShape(rows, row));
 }
 void Hdf5File::attribute(std::string const& name, double value)
 {
@@ -391,35 +410,35 @@ void checkRows(std::string const& path, std::string const& name, std::vector<std
 void Hdf5File::read(std::string const& name, double* data, std::size_t count) const
 {
     auto const d = dims(name);
-    readData(hid_t(id_), parallel_, path_, name, data, wholeOf(path_, name, d, count), d);
+    readData(hid_t(id_), comm_, path_, name, data, wholeOf(path_, name, d, count), d);
 }
 void Hdf5File::read(std::string const& name, int* data, std::size_t count) const
 {
     auto const d = dims(name);
-    readData(hid_t(id_), parallel_, path_, name, data, wholeOf(path_, name, d, count), d);
+    readData(hid_t(id_), comm_, path_, name, data, wholeOf(path_, name, d, count), d);
 }
 void Hdf5File::read(std::string const& name, std::int64_t* data, std::size_t count) const
 {
     auto const d = dims(name);
-    readData(hid_t(id_), parallel_, path_, name, data, wholeOf(path_, name, d, count), d);
+    readData(hid_t(id_), comm_, path_, name, data, wholeOf(path_, name, d, count), d);
 }
 void Hdf5File::readRows(std::string const& name, double* data, Rows rows) const
 {
     auto const d = dims(name);
     checkRows(path_, name, d, rows);
-    readData(hid_t(id_), parallel_, path_, name, data, rows, d);
+    readData(hid_t(id_), comm_, path_, name, data, rows, d);
 }
 void Hdf5File::readRows(std::string const& name, int* data, Rows rows) const
 {
     auto const d = dims(name);
     checkRows(path_, name, d, rows);
-    readData(hid_t(id_), parallel_, path_, name, data, rows, d);
+    readData(hid_t(id_), comm_, path_, name, data, rows, d);
 }
 void Hdf5File::readRows(std::string const& name, std::int64_t* data, Rows rows) const
 {
     auto const d = dims(name);
     checkRows(path_, name, d, rows);
-    readData(hid_t(id_), parallel_, path_, name, data, rows, d);
+    readData(hid_t(id_), comm_, path_, name, data, rows, d);
 }
 double Hdf5File::doubleAttribute(std::string const& name) const
 {

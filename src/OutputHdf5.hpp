@@ -75,12 +75,10 @@ class Hdf5File
     std::string stringAttribute(std::string const& name) const;
 
   private:
-    Hdf5File(long long id, std::string path, bool parallel) : id_(id), parallel_(parallel), path_(std::move(path))
-    {
-    }
+    Hdf5File(long long id, std::string path) : id_(id), path_(std::move(path)) {}
     long long id_ = -1;
-    bool parallel_ = false;
     int rank_ = 0;
+    FileComm comm_ = oneProcess; // a communicator's file: every call collective
     std::string path_;
 };
 } // namespace tlsph

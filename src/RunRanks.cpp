@@ -181,7 +181,8 @@ int blockOwner(std::vector<std::size_t> const& firsts, std::size_t g)
 }
 
 // Sends `values`, grouped by destination (count[r] of them to rank r), and returns what every
-// rank sent here, source by source (their counts in `received`).
+// rank sent here, source by source (their counts in `received`). Counts are in elements of one
+// contiguous MPI type per T; more than 2^31 - 1 of them at once is refused on every rank.
 template <class T>
 std::vector<T> exchangeAll(std::vector<T> const& values, std::vector<long> const& count, MPI_Comm comm,
                            std::vector<long>* received = nullptr)
@@ -190,22 +191,30 @@ std::vector<T> exchangeAll(std::vector<T> const& values, std::vector<long> const
     std::vector<long> from(count.size());
     MPI_Alltoall(count.data(), 1, MPI_LONG, from.data(), 1, MPI_LONG, comm);
     std::vector<int> sc(count.size()), so(count.size()), rc(count.size()), ro(count.size());
-    long const limit = long(std::numeric_limits<int>::max()) / long(sizeof(T));
+    long const limit = long(std::numeric_limits<int>::max());
     long s = 0, r = 0;
+    int tooMany = 0;
     for (int k = 0; k < size; ++k)
     {
-        sc[k] = int(count[k] * long(sizeof(T)));
-        so[k] = int(s * long(sizeof(T)));
-        rc[k] = int(from[k] * long(sizeof(T)));
-        ro[k] = int(r * long(sizeof(T)));
+        sc[k] = int(std::min(count[k], limit));
+        so[k] = int(std::min(s, limit));
+        rc[k] = int(std::min(from[k], limit));
+        ro[k] = int(std::min(r, limit));
         s += count[k];
         r += from[k];
-        if (s > limit || r > limit)
-            throw std::runtime_error("tlsph: more than 2 GiB of one field moved between ranks at once");
+        tooMany = tooMany || s > limit || r > limit;
     }
+    MPI_Allreduce(MPI_IN_PLACE, &tooMany, 1, MPI_INT, MPI_MAX, comm); // every rank throws, or none
+    if (tooMany)
+        throw std::runtime_error("tlsph: more than 2^31 values of one field moved between ranks at once (use more "
+                                 "ranks)");
+    MPI_Datatype type;
+    MPI_Type_contiguous(int(sizeof(T)), MPI_BYTE, &type);
+    MPI_Type_commit(&type);
     std::vector<T> out(std::size_t(r) + 1); // + 1: a valid buffer when nothing comes
-    MPI_Alltoallv(values.empty() ? out.data() : values.data(), sc.data(), so.data(), MPI_BYTE, out.data(), rc.data(),
-                  ro.data(), MPI_BYTE, comm);
+    MPI_Alltoallv(values.empty() ? out.data() : values.data(), sc.data(), so.data(), type, out.data(), rc.data(),
+                  ro.data(), type, comm);
+    MPI_Type_free(&type);
     out.pop_back();
     if (received)
         *received = from;

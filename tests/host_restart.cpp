@@ -89,9 +89,9 @@ void expectIdenticalCheckpoints(std::string const& a, std::string const& b)
     EXPECT_EQ(A.solver.rowLength, B.solver.rowLength);
     EXPECT_EQ(A.solver.pairMask, B.solver.pairMask);
     ASSERT_EQ(A.solver.pairIntegrity.size(), B.solver.pairIntegrity.size());
-    EXPECT_EQ(std::memcmp(A.solver.pairIntegrity.data(), B.solver.pairIntegrity.data(),
-                          A.solver.pairIntegrity.size() * sizeof(double)),
-              0)
+    EXPECT_TRUE(A.solver.pairIntegrity.empty() || // memcmp takes no null pointers, even for 0 bytes
+                std::memcmp(A.solver.pairIntegrity.data(), B.solver.pairIntegrity.data(),
+                            A.solver.pairIntegrity.size() * sizeof(double)) == 0)
         << "pair integrity";
     EXPECT_EQ(A.physics, B.physics);
     ASSERT_EQ(A.extras.size(), B.extras.size());

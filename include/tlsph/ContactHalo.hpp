@@ -59,8 +59,10 @@ class ContactHalo
     LocalIndex numRemote() const { return numRemote_; }
     std::size_t rowsSent() const { return exchange_ ? exchange_->rowsSent() : 0; }
 
-    // [local rows | contact halo], made by build and kept current by refresh.
-    Kokkos::View<double* [3], MemorySpace> x, v, xSearch;
+    // [local rows | contact halo], made by build and kept current by refresh. LayoutRight on
+    // every backend: a range of rows is contiguous (the halo's rows are copied from the host).
+    using Positions = Kokkos::View<double* [3], Kokkos::LayoutRight, MemorySpace>;
+    Positions x, v, xSearch;
     Kokkos::View<double*, MemorySpace> mass, radius;
     Kokkos::View<int*, MemorySpace> body;
     Kokkos::View<long long*, MemorySpace> key;
@@ -193,9 +195,9 @@ class ContactHalo
         if (x.extent(0) < all || x.extent(0) > 2 * all + 64) // grown with room, shrunk when far too big
         {
             std::size_t const room = all + all / 4 + 16;
-            x = Kokkos::View<double* [3], MemorySpace>("tlsph::ContactHalo::x", room);
-            v = Kokkos::View<double* [3], MemorySpace>("tlsph::ContactHalo::v", room);
-            xSearch = Kokkos::View<double* [3], MemorySpace>("tlsph::ContactHalo::xSearch", room);
+            x = Positions("tlsph::ContactHalo::x", room);
+            v = Positions("tlsph::ContactHalo::v", room);
+            xSearch = Positions("tlsph::ContactHalo::xSearch", room);
             mass = Kokkos::View<double*, MemorySpace>("tlsph::ContactHalo::mass", room);
             radius = Kokkos::View<double*, MemorySpace>("tlsph::ContactHalo::radius", room);
             body = Kokkos::View<int*, MemorySpace>("tlsph::ContactHalo::body", room);

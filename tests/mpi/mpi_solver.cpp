@@ -281,7 +281,9 @@ TEST(MpiSolver, ContactFlyerOnTarget)
                              "time: {end_time: 1.0}\n",
                              400);
     if (worldSize() == 3) // a cut at the impact face
+    {
         EXPECT_GT(halo, 0) << "the flyer meets the target across a cut";
+    }
 }
 
 TEST(MpiSolver, ContactWithFrictionBesideAMirrorPlane)
@@ -300,7 +302,9 @@ TEST(MpiSolver, ContactWithFrictionBesideAMirrorPlane)
                              "time: {end_time: 1.0}\n",
                              150);
     if (worldSize() == 2) // the cut between the bodies (on 3 ranks each rank near the face owns both)
+    {
         EXPECT_GT(halo, 0) << "the projectile meets the plate across a cut";
+    }
 }
 
 // A 3D plate one particle thick: every particle's moment matrix is singular (coplanar
