@@ -12,6 +12,7 @@
 #include "OutputHdf5.hpp"
 
 #include "HostRunHelpers.hpp"
+#include "ReducedCases.hpp"
 
 #include <gtest/gtest.h>
 
@@ -209,18 +210,8 @@ TEST(RestartMatrix, SpallFailureWithPairBreakingAndContact)
 // A copper cylinder with hourglass control and JC damage on a steel anvil, Coulomb friction 0.3,
 // struck obliquely so that it slides: contact with friction, the friction work and the
 // contact time-step limit. Restart while the contact and the friction work are under way.
-std::string const anvilCase =
-    "problem: dynamics\n"
-    "dimension: 3\n"
-    "bodies:\n"
-    "  - {name: bar, shape: cylinder, center: [0.0, 0.0, 0.00025], radius: 0.0015, axis: z,\n"
-    "     length: 0.004, spacing: 5.0e-4, material: ofhc_copper, hourglass: 0.5,\n"
-    "     velocity: [40.0, 0.0, -190.0]}\n"
-    "  - {name: anvil, shape: box, min: [-0.003, -0.003, -0.0015], max: [0.003, 0.003, 0.0],\n"
-    "     spacing: 5.0e-4, material: steel_elastic}\n"
-    "contact: {type: particle_to_particle, friction: 0.3}\n"
-    "time: {end_time: 3.0e-6}\n"
-    "output: {interval: 1.0e-6, fields: [velocity]}\n";
+std::string const anvilCase = tlsph::test::anvilCase("time: {end_time: 3.0e-6}\n"
+                                                     "output: {interval: 1.0e-6, fields: [velocity]}\n");
 
 TEST(RestartMatrix, ContactWithFrictionAndHourglassControl)
 {

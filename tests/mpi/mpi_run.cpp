@@ -11,6 +11,7 @@
 #include "OutputHdf5.hpp"
 
 #include "../HostRunHelpers.hpp"
+#include "../ReducedCases.hpp"
 #include "MpiWorld.hpp"
 
 #include <gtest/gtest.h>
@@ -268,18 +269,9 @@ TEST(MpiRun, ABadCaseFileGivesTheSameLocatedErrorOnEveryRank)
 TEST(MpiRun, ContactWithFrictionOnManyRanksAsOnOne)
 {
     auto const root = sharedFolder("anvil");
-    auto const file = writeCase(root, "problem: dynamics\n"
-                                      "dimension: 3\n"
-                                      "bodies:\n"
-                                      "  - {name: bar, shape: cylinder, center: [0.0, 0.0, 0.00025], radius: 0.0015, axis: z,\n"
-                                      "     length: 0.004, spacing: 5.0e-4, material: ofhc_copper, hourglass: 0.5,\n"
-                                      "     velocity: [40.0, 0.0, -190.0]}\n"
-                                      "  - {name: anvil, shape: box, min: [-0.003, -0.003, -0.0015], max: [0.003, 0.003, 0.0],\n"
-                                      "     spacing: 5.0e-4, material: steel_elastic}\n"
-                                      "contact: {type: particle_to_particle, friction: 0.3}\n"
-                                      "time: {end_time: 2.0e-6}\n"
-                                      "output: {interval: 1.0e-6, fields: [velocity, damage]}\n"
-                                      "checkpoint: {interval: 20, keep: 100}\n");
+    auto const file = writeCase(root, tlsph::test::anvilCase("time: {end_time: 2.0e-6}\n"
+                                                             "output: {interval: 1.0e-6, fields: [velocity, damage]}\n"
+                                                             "checkpoint: {interval: 20, keep: 100}\n"));
     std::string const alone = root + "/alone_" + std::to_string(worldRank());
     auto const one = run(file, alone, true);
     ASSERT_EQ(one.status, "finished") << one.message;
