@@ -893,7 +893,10 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     say(log, fmt::format("{}: {} bod{}, {} particles, {}D; output in {}\n", c.file, c.bodies.size(),
                          c.bodies.size() == 1 ? "y" : "ies", n, c.dim, dir));
 
-    bool const terminal = ranks.root() && options.progress && isatty(fileno(stdout)) && options.log == nullptr;
+    // Under mpirun a rank's stdout is a terminal of Open MPI's even when mpirun's own is a file: the
+    // line-per-tenth form there.
+    bool const terminal =
+        !ranks.many() && options.progress && isatty(fileno(stdout)) && options.log == nullptr;
     RunProgress progress(options.progress && ranks.root(), terminal, log, c.endTime, solver.time());
     long const stepStart = solver.stepCount();
 
