@@ -120,6 +120,17 @@ class SolverRanks
         return value;
     }
 
+    // True on every rank when it is true on any.
+    bool anyRank(bool mine) const
+    {
+        int v = mine;
+#ifdef TLSPH_HAVE_MPI
+        if (distributed())
+            MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_INT, MPI_MAX, halo_.comm);
+#endif
+        return v != 0;
+    }
+
     // A step's report, as the rank `from` made it, on every rank.
     void broadcast(StepStatus& status, int from) const
     {

@@ -334,6 +334,34 @@ TEST(MpiSolver, SingularCorrectionsAreCountedOnce)
         << what << " (" << n << " particles)";
 }
 
+// A saved state that only one rank finds wrong (here one value short in the rows it reads):
+// every rank refuses it, and none is left waiting in the restore's next collective call.
+TEST(MpiSolver, ASavedStateOneRankRefusesStopsEveryRank)
+{
+    auto const pr = problem("restore_refused", hourglassBar);
+    CaseSolver one(pr.particles.build<Memory>(), pr.bodies, pr.settings);
+    ASSERT_TRUE(one.run(1.0, 5).ok());
+    auto state = one.state(); // every particle, in global-id order
+    auto const part = distributeParticles<Memory>(pr.particles.build<Memory>(), pr.settings, MPI_COMM_WORLD);
+    CaseSolver many(part.particles, pr.bodies, pr.settings, part.halo);
+    int const last = worldSize() - 1;
+    if (worldRank() == last)
+        state.fields[0].values.pop_back();
+    std::string what;
+    try
+    {
+        many.restoreState(state);
+    }
+    catch (std::exception const& e)
+    {
+        what = e.what();
+    }
+    if (worldRank() == last)
+        EXPECT_NE(what.find("solver field '" + state.fields[0].name + "'"), std::string::npos) << what;
+    else
+        EXPECT_NE(what.find("on another rank"), std::string::npos) << what;
+}
+
 // Axisymmetric copper bar on a wall: the axis mirror, the hoop terms.
 TEST(MpiSolver, AxisymmetricTaylorBar)
 {

@@ -156,6 +156,26 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
     // first-layer rows their masks).
     std::size_t const owned = std::size_t(p_.numOwned);
     Impl::SavedRows const savedRows{s.gid};
+    // What only this rank can find wrong (its rows) is agreed on before the next collective call:
+    // every rank stops, or none.
+    std::string problem;
+    auto onThisRank = [&](auto&& f)
+    {
+        try
+        {
+            f();
+        }
+        catch (std::exception const& e)
+        {
+            problem = e.what();
+        }
+    };
+    auto agree = [&]()
+    {
+        if (ranks_.anyRank(!problem.empty()))
+            throw std::runtime_error(problem.empty() ? "the saved state does not fit this case's rows on another rank"
+                                                     : problem);
+    };
     auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
     std::vector<std::string> expected = {"hourglass_force", "hourglass_work", "external_work"};
     if (contact_.active())
@@ -180,11 +200,16 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                                      (f.name.rfind("contact", 0) == 0
                                           ? " (it was written by a run with contact)"
                                           : ""));
-    Impl::scatterFromGidOrder(field("hourglass_force"), hourglassForce_, gid, savedRows, owned);
-    Impl::scatterFromGidOrder(field("hourglass_work"), hourglassWork_, gid, savedRows, owned);
-    Impl::scatterFromGidOrder(field("external_work"), externalWork_, gid, savedRows, owned);
-    if (anyCohesive_)
-        Impl::scatterFromGidOrder(field("fracture_work"), fractureWork_, gid, savedRows, owned);
+    onThisRank(
+        [&]
+        {
+            Impl::scatterFromGidOrder(field("hourglass_force"), hourglassForce_, gid, savedRows, owned);
+            Impl::scatterFromGidOrder(field("hourglass_work"), hourglassWork_, gid, savedRows, owned);
+            Impl::scatterFromGidOrder(field("external_work"), externalWork_, gid, savedRows, owned);
+            if (anyCohesive_)
+                Impl::scatterFromGidOrder(field("fracture_work"), fractureWork_, gid, savedRows, owned);
+        });
+    agree();
     if (countersRestored_)
     {
         // The counters' works are the sums of these accumulators: a mismatch is a damaged file.
@@ -203,11 +228,18 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
     }
     if (contact_.active())
     {
-        Impl::scatterFromGidOrder(field("contact_force"), contact_.forces(), gid, savedRows, owned);
-        Impl::scatterFromGidOrder(field("contact_potential"), contact_.potentials(), gid, savedRows, owned);
-        Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, savedRows, owned);
-        Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid, savedRows, owned);
-        Impl::scatterFromGidOrder(field("contact_friction_work"), contact_.frictionWorks(), gid, savedRows, owned);
+        onThisRank(
+            [&]
+            {
+                Impl::scatterFromGidOrder(field("contact_force"), contact_.forces(), gid, savedRows, owned);
+                Impl::scatterFromGidOrder(field("contact_potential"), contact_.potentials(), gid, savedRows, owned);
+                Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, savedRows, owned);
+                Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid,
+                                          savedRows, owned);
+                Impl::scatterFromGidOrder(field("contact_friction_work"), contact_.frictionWorks(), gid, savedRows,
+                                          owned);
+            });
+        agree();
         ranks_.exchange(contact_.searchPositions()); // the reference halo's, from their owners
         refreshGhostPositions(ghosts_, contact_.searchPositions());
         double friction = contact_.frictionWork();
@@ -235,56 +267,61 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         auto const list = hostCopy(list_);
         auto const rows = list.rows();
         auto const indices = list.indices;
-        std::size_t const saved = savedRows.size();
-        if (s.rowLength.size() != saved)
-            throw std::runtime_error("the saved pair list has " + std::to_string(s.rowLength.size()) +
-                                     " rows, the saved state " + std::to_string(saved));
-        std::vector<long> start(saved + 1, 0);
-        for (std::size_t r = 0; r < saved; ++r)
-            start[r + 1] = start[r] + s.rowLength[r];
-        if (std::size_t(start[saved]) != s.pairMask.size())
-            throw std::runtime_error("the saved pair mask has " + std::to_string(s.pairMask.size()) +
-                                     " entries, its rows " + std::to_string(start[saved]));
-        if (s.pairIntegrity.size() != (anyCohesive_ ? s.pairMask.size() : 0))
-            throw std::runtime_error("the saved state has " + std::to_string(s.pairIntegrity.size()) +
-                                     " pair integrities, this case " +
-                                     (anyCohesive_ ? "one per pair (" + std::to_string(s.pairMask.size()) + ")"
-                                                   : std::string("none (no cohesive pairs)")));
         auto phi = Kokkos::create_mirror_view(pairIntegrity_);
         auto body = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.body);
         Kokkos::View<int*, Kokkos::HostSpace> selected("selected", std::size_t(numRows_));
         long broken = 0, touched = 0; // broken pairs of the owned rows, of all rows
-        for (std::size_t k = 0; k < std::size_t(numRows_); ++k)
-        {
-            long const length = rows.count(LocalIndex(k));
-            std::size_t const g = std::size_t(gid(k));
-            std::size_t const r = savedRows(long(g));
-            if (s.rowLength[r] != length)
-                throw std::runtime_error("particle " + std::to_string(g) + " has " +
-                                         std::to_string(s.rowLength[r]) +
-                                         " reference neighbours in the saved state, " +
-                                         std::to_string(length) + " in this case");
-            long slot = start[r];
-            for (PairIndex p = rows.begin(LocalIndex(k)); p < rows.end(LocalIndex(k)); p += rows.stride())
+        onThisRank(
+            [&]
             {
-                std::size_t const at = std::size_t(slot++);
-                bool const intact = s.pairMask[at] != 0;
-                int const j = Impl::pairNeighbour(indices(p));
-                indices(p) = intact ? j : -1 - j;
-                if (anyCohesive_) // a pair a failed particle broke keeps its phi until the next break
-                    phi(p) = s.pairIntegrity[at];
-                if (!intact)
+                std::size_t const saved = savedRows.size();
+                if (s.rowLength.size() != saved)
+                    throw std::runtime_error("the saved pair list has " + std::to_string(s.rowLength.size()) +
+                                             " rows, the saved state " + std::to_string(saved));
+                std::vector<long> start(saved + 1, 0);
+                for (std::size_t r = 0; r < saved; ++r)
+                    start[r + 1] = start[r] + s.rowLength[r];
+                if (std::size_t(start[saved]) != s.pairMask.size())
+                    throw std::runtime_error("the saved pair mask has " + std::to_string(s.pairMask.size()) +
+                                             " entries, its rows " + std::to_string(start[saved]));
+                if (s.pairIntegrity.size() != (anyCohesive_ ? s.pairMask.size() : 0))
+                    throw std::runtime_error("the saved state has " + std::to_string(s.pairIntegrity.size()) +
+                                             " pair integrities, this case " +
+                                             (anyCohesive_ ? "one per pair (" + std::to_string(s.pairMask.size()) + ")"
+                                                           : std::string("none (no cohesive pairs)")));
+                for (std::size_t k = 0; k < std::size_t(numRows_); ++k)
                 {
-                    // As the run marked it: a row that keeps its reference correction keeps the
-                    // one this solver built (the reference list with the case's pre-cracks).
-                    selected(k) = bodiesHost_[std::size_t(body(k))].pairFailure.keepsReferenceCorrection()
-                                      ? RowKeepsReference
-                                      : RowRecorrected;
-                    broken += k < owned;
-                    ++touched;
+                    long const length = rows.count(LocalIndex(k));
+                    std::size_t const g = std::size_t(gid(k));
+                    std::size_t const r = savedRows(long(g));
+                    if (s.rowLength[r] != length)
+                        throw std::runtime_error("particle " + std::to_string(g) + " has " +
+                                                 std::to_string(s.rowLength[r]) +
+                                                 " reference neighbours in the saved state, " +
+                                                 std::to_string(length) + " in this case");
+                    long slot = start[r];
+                    for (PairIndex p = rows.begin(LocalIndex(k)); p < rows.end(LocalIndex(k)); p += rows.stride())
+                    {
+                        std::size_t const at = std::size_t(slot++);
+                        bool const intact = s.pairMask[at] != 0;
+                        int const j = Impl::pairNeighbour(indices(p));
+                        indices(p) = intact ? j : -1 - j;
+                        if (anyCohesive_) // a pair a failed particle broke keeps its phi until the next break
+                            phi(p) = s.pairIntegrity[at];
+                        if (!intact)
+                        {
+                            // As the run marked it: a row that keeps its reference correction keeps the
+                            // one this solver built (the reference list with the case's pre-cracks).
+                            selected(k) = bodiesHost_[std::size_t(body(k))].pairFailure.keepsReferenceCorrection()
+                                              ? RowKeepsReference
+                                              : RowRecorrected;
+                            broken += k < owned;
+                            ++touched;
+                        }
+                    }
                 }
-            }
-        }
+            });
+        agree();
         long const ownedBroken = broken;
         broken = ranks_.sum(broken);
         if (broken != s.brokenPairs)
