@@ -29,6 +29,16 @@ void forEachParticleField(A& a, F&& f)
 
 namespace Impl
 {
+// Values per row of a host view of a particle field (rows of 1, 3 or 9: LayoutRight, contiguous).
+template <class View>
+std::size_t rowWidth(View const& v)
+{
+    std::size_t w = 1;
+    for (unsigned r = 1; r < unsigned(View::rank); ++r)
+        w *= v.extent(r);
+    return w;
+}
+
 // Row copy dst(to, ...) = src(from, ...) for views of rank 1, 2 or 3.
 template <class D, class S>
 void copyRow(D const& dst, std::size_t to, S const& src, std::size_t from)

@@ -302,13 +302,6 @@ void Hdf5File::close()
 
 namespace
 {
-// The whole dataset from rank 0 (every rank of a communicator takes part).
-Rows wholeFromRoot(std::vector<std::size_t> const& dims, int rank)
-{
-    std::size_t const n = dims.empty() ? 1 : dims[0];
-    return {0, rank == 0 ? n : 0, n};
-}
-
 std::vector<std::size_t> rowsShape(Rows rows, std::vector<std::size_t> const& row)
 {
     std::vector<std::size_t> d{rows.total};
@@ -317,18 +310,6 @@ std::vector<std::size_t> rowsShape(Rows rows, std::vector<std::size_t> const& ro
 }
 } // namespace
 
-void Hdf5File::write(std::string const& name, double const* data, std::vector<std::size_t> const& dims)
-{
-    writeData(hid_t(id_), comm_, path_, name, data, wholeFromRoot(dims, rank_), dims);
-}
-void Hdf5File::write(std::string const& name, int const* data, std::vector<std::size_t> const& dims)
-{
-    writeData(hid_t(id_), comm_, path_, name, data, wholeFromRoot(dims, rank_), dims);
-}
-void Hdf5File::write(std::string const& name, std::int64_t const* data, std::vector<std::size_t> const& dims)
-{
-    writeData(hid_t(id_), comm_, path_, name, data, wholeFromRoot(dims, rank_), dims);
-}
 void Hdf5File::writeRows(std::string const& name, double const* data, Rows rows, std::vector<std::size_t> const& row)
 {
     writeData(hid_t(id_), comm_, path_, name, data, rows, rowsShape(rows, row));

@@ -46,11 +46,6 @@ class Hdf5File
 
     std::string const& path() const { return path_; }
 
-    // The whole dataset (written by rank 0 of a communicator; the others pass their copy).
-    void write(std::string const& name, double const* data, std::vector<std::size_t> const& dims);
-    void write(std::string const& name, int const* data, std::vector<std::size_t> const& dims);
-    void write(std::string const& name, std::int64_t const* data,
-               std::vector<std::size_t> const& dims);
     // A dataset of rows.total rows of `row` values each (row: the dimensions after the first);
     // this process writes `data`, its rows.count rows.
     void writeRows(std::string const& name, double const* data, Rows rows, std::vector<std::size_t> const& row = {});

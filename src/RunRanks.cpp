@@ -136,16 +136,6 @@ Rows RunRanks::block(std::size_t total) const
 
 namespace
 {
-// Values per row of a host view (rows of 1, 3 or 9: LayoutRight, contiguous).
-template <class View>
-std::size_t rowWidth(View const& v)
-{
-    std::size_t w = 1;
-    for (unsigned r = 1; r < unsigned(View::rank); ++r)
-        w *= v.extent(r);
-    return w;
-}
-
 // Rows of `width` values: row at[k] of `to` = row k of `from`.
 template <class T>
 void placeRows(T* to, std::vector<T> const& from, std::vector<std::size_t> const& at, std::size_t width)
@@ -317,7 +307,7 @@ HostParticles RunRanks::toBlock(HostParticles const& owned, std::size_t total) c
     forEachParticleFieldPair(out, src,
                              [&](char const*, auto& to, auto& from)
                              {
-                                 std::size_t const w = rowWidth(from);
+                                 std::size_t const w = Impl::rowWidth(from);
                                  auto const recv = exchangeAll(pickRows(from.data(), order, w), times(count, w), comm_);
                                  placeRows(to.data(), recv, at, w);
                              });
@@ -411,7 +401,7 @@ HostParticles RunRanks::fetch(HostParticles const& block, Rows rows, std::vector
         forEachParticleFieldPair(out, src,
                                  [&](char const*, auto& to, auto& from)
                                  {
-                                     std::size_t const w = rowWidth(from);
+                                     std::size_t const w = Impl::rowWidth(from);
                                      auto const picked = pickRows(from.data(), at, w);
                                      std::copy(picked.begin(), picked.end(), to.data());
                                  });
@@ -444,7 +434,7 @@ HostParticles RunRanks::fetch(HostParticles const& block, Rows rows, std::vector
     forEachParticleFieldPair(out, src,
                              [&](char const*, auto& to, auto& from)
                              {
-                                 std::size_t const w = rowWidth(from);
+                                 std::size_t const w = Impl::rowWidth(from);
                                  auto const answer =
                                      exchangeAll(pickRows(from.data(), rowsAsked, w), times(asked, w), comm_);
                                  placeRows(to.data(), answer, order, w);

@@ -192,7 +192,8 @@ class ContactHalo
     void fill(XView const& xs, RView const& r, BView const& b, MView const& m, std::vector<double> const& kept)
     {
         std::size_t const n = std::size_t(numLocal()), all = n + std::size_t(numRemote_);
-        if (x.extent(0) < all || x.extent(0) > 2 * all + 64) // grown with room, shrunk when far too big
+        bool const fresh = x.extent(0) < all || x.extent(0) > 2 * all + 64; // grown with room, shrunk when far too big
+        if (fresh)
         {
             std::size_t const room = all + all / 4 + 16;
             x = Positions("tlsph::ContactHalo::x", room);
@@ -205,21 +206,26 @@ class ContactHalo
         }
         auto const local = std::make_pair(std::size_t(0), n);
         Kokkos::deep_copy(Kokkos::subview(xSearch, local, Kokkos::ALL), Kokkos::subview(xs, local, Kokkos::ALL));
-        Kokkos::deep_copy(Kokkos::subview(radius, local), Kokkos::subview(r, local));
-        Kokkos::deep_copy(Kokkos::subview(body, local), Kokkos::subview(b, local));
-        Kokkos::deep_copy(Kokkos::subview(mass, local), Kokkos::subview(m, local));
+        if (fresh) // the local rows' radius, body, mass and key never change
+        {
+            Kokkos::deep_copy(Kokkos::subview(radius, local), Kokkos::subview(r, local));
+            Kokkos::deep_copy(Kokkos::subview(body, local), Kokkos::subview(b, local));
+            Kokkos::deep_copy(Kokkos::subview(mass, local), Kokkos::subview(m, local));
+            auto kl = Kokkos::create_mirror_view(Kokkos::subview(key, local));
+            for (std::size_t k = 0; k < n; ++k)
+                kl(k) = keys_[k];
+            Kokkos::deep_copy(Kokkos::subview(key, local), kl);
+        }
         auto const remote = std::make_pair(n, all);
         auto xsh = Kokkos::create_mirror_view(Kokkos::subview(xSearch, remote, Kokkos::ALL));
         auto rh = Kokkos::create_mirror_view(Kokkos::subview(radius, remote));
         auto bh = Kokkos::create_mirror_view(Kokkos::subview(body, remote));
         auto mh = Kokkos::create_mirror_view(Kokkos::subview(mass, remote));
-        auto kh = Kokkos::create_mirror_view(key);
-        for (std::size_t k = 0; k < n; ++k)
-            kh(k) = keys_[k];
+        auto kh = Kokkos::create_mirror_view(Kokkos::subview(key, remote));
         for (std::size_t k = 0; k < std::size_t(numRemote_); ++k)
         {
             double const* rec = &kept[7 * k];
-            kh(n + k) = (long long)(rec[0]);
+            kh(k) = (long long)(rec[0]);
             bh(k) = int(rec[1]);
             mh(k) = rec[2];
             rh(k) = rec[3];
@@ -230,7 +236,7 @@ class ContactHalo
         Kokkos::deep_copy(Kokkos::subview(radius, remote), rh);
         Kokkos::deep_copy(Kokkos::subview(body, remote), bh);
         Kokkos::deep_copy(Kokkos::subview(mass, remote), mh);
-        Kokkos::deep_copy(key, kh);
+        Kokkos::deep_copy(Kokkos::subview(key, remote), kh);
     }
 
     MPI_Comm comm_ = MPI_COMM_NULL;

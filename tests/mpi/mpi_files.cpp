@@ -26,15 +26,6 @@ std::size_t const total = 2 * fileUnitRows + 500; // three units: a short last o
 
 double value(long gid, std::size_t c) { return 1000.0 * double(gid) + double(c) + 0.25; }
 
-template <class View>
-std::size_t width(View const& v)
-{
-    std::size_t w = 1;
-    for (unsigned r = 1; r < unsigned(View::rank); ++r)
-        w *= v.extent(r);
-    return w;
-}
-
 // Every field of row k set to value(gid[k], c) (integers: its integer part).
 HostParticles particlesWithIds(std::vector<GlobalId> const& gid)
 {
@@ -43,7 +34,7 @@ HostParticles particlesWithIds(std::vector<GlobalId> const& gid)
                          [&](char const* name, auto& view)
                          {
                              using T = typename std::decay_t<decltype(view)>::non_const_value_type;
-                             std::size_t const w = width(view);
+                             std::size_t const w = Impl::rowWidth(view);
                              for (std::size_t k = 0; k < gid.size(); ++k)
                                  for (std::size_t c = 0; c < w; ++c)
                                      view.data()[k * w + c] =
@@ -61,7 +52,7 @@ std::string wrongRow(HostParticles const& h, std::vector<GlobalId> const& gid)
                          [&](char const* name, auto& view)
                          {
                              using T = typename std::decay_t<decltype(view)>::non_const_value_type;
-                             std::size_t const w = width(view);
+                             std::size_t const w = Impl::rowWidth(view);
                              for (std::size_t k = 0; k < gid.size() && wrong.empty(); ++k)
                                  for (std::size_t c = 0; c < w; ++c)
                                  {
