@@ -10,6 +10,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <unordered_map>
@@ -832,7 +834,7 @@ BodySize estimateBodySize(CaseBody const& b, int dim)
     return s;
 }
 
-void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit)
+void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit, int ranks)
 {
     double particles = 0.0, pairs = 0.0, bytes = 0.0;
     std::vector<BodySize> sizes;
@@ -877,19 +879,23 @@ void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit)
         refuse(
             largest, fmt::format("{} particles in all", formatCount(particles)),
             fmt::format("at most {:.0f} (32-bit particle indices): {}", maxLatticePoints, smaller));
-    if (!(bytes <= limit.bytes))
+    if (!(bytes <= limit.bytes * double(ranks)))
         refuse(largest,
-               fmt::format("more than the {} of {}", formatBytes(limit.bytes), limit.source),
+               ranks > 1 ? fmt::format("more than {} ranks' {} each of {}", ranks, formatBytes(limit.bytes), limit.source)
+                         : fmt::format("more than the {} of {}", formatBytes(limit.bytes), limit.source),
                "a case that fits: " + smaller);
 }
 
 namespace
 {
 // A particle file's errors name the case file's `file` key and the CSV file's line.
+std::string particleFileError(CaseBody const& b, int line, std::string const& message)
+{
+    return fmt::format("{}: key '{}.file': {}:{}: {}", b.fileWhere, b.path, b.file, line, message);
+}
 [[noreturn]] void failParticleFile(CaseBody const& b, int line, std::string const& message)
 {
-    throw CaseError(
-        fmt::format("{}: key '{}.file': {}:{}: {}", b.fileWhere, b.path, b.file, line, message));
+    throw CaseError(particleFileError(b, line, message));
 }
 
 // Points binned into cubic cells (hashed, so any coordinates do: cell indices stay doubles).
@@ -957,50 +963,10 @@ std::string formatPoint(Point3 const& p, int dim)
     return out + ")";
 }
 
-// A particle file's points: no two closer than 1e-6 of the spacing (a repeated row), and none
-// without another point within 3 kernel radii (3 x 2h: a stray point, a typo or other units,
-// that would have no neighbours and blow up the neighbour search's bounding box).
-void checkParticleCloud(CaseBody const& b, int dim, std::vector<Point3> const& points,
-                        std::vector<int> const& lines)
-{
-    double const same = 1e-6 * b.spacing;
-    PointGrid const fine(points, dim, b.spacing);
-    for (std::size_t i = 0; i < points.size(); ++i)
-    {
-        std::size_t other = i;
-        bool const repeated = fine.anyNear(i,
-                                           [&](std::size_t j)
-                                           {
-                                               other = j;
-                                               return distance(points[i], points[j]) < same;
-                                           });
-        if (repeated && lines[other] < lines[i]) // reported at the second of the two rows
-            failParticleFile(b, lines[i],
-                             fmt::format("found the point {} again ({} of line {}, {:.3g} m away), "
-                                         "expected points at least 1e-6 of the spacing ({:.3g} m) "
-                                         "apart: remove the repeated row",
-                                         formatPoint(points[i], dim),
-                                         formatPoint(points[other], dim), lines[other],
-                                         distance(points[i], points[other]), same));
-    }
-    if (points.size() < 2)
-        return;
-    double const reach = 3.0 * 2.0 * b.hFactor * b.spacing;
-    PointGrid const coarse(points, dim, reach);
-    for (std::size_t i = 0; i < points.size(); ++i)
-        if (!coarse.anyNear(i,
-                            [&](std::size_t j) { return distance(points[i], points[j]) <= reach; }))
-            failParticleFile(
-                b, lines[i],
-                fmt::format("found the point {} with no other point within 3 kernel radii "
-                            "(3 x 2h = {:.4g} m), expected every point near the rest of the body "
-                            "(a stray row, a typo, or a coordinate in other units?)",
-                            formatPoint(points[i], dim), reach));
-}
-
-// A particle CSV file: a header naming the columns x (y, z) and optionally volume, then one
-// finite point per row.
-std::vector<Point3> readParticleFile(CaseBody const& b, int dim, std::vector<double>& volumes)
+// A particle file's rows, one visit(point, volume, line) each (volume 0 without a volume column).
+// Every process reads the whole file (the errors are the same on every rank) and keeps what its
+// visit keeps.
+void readParticleFile(CaseBody const& b, int dim, std::function<void(Point3 const&, double, int)> const& visit)
 {
     std::ifstream in(b.file);
     std::string line;
@@ -1032,15 +998,14 @@ std::vector<Point3> readParticleFile(CaseBody const& b, int dim, std::vector<dou
                                          "x{}{}[,volume])",
                                          axisNames[d], line, dim > 1 ? ",y" : "",
                                          dim > 2 ? ",z" : ""));
-    std::vector<Point3> pts;
-    std::vector<int> lines;
     int lineNo = 1;
+    std::vector<double> vals;
     while (std::getline(in, line))
     {
         ++lineNo;
         if (line.find_first_not_of(" \t\r") == std::string::npos)
             continue;
-        std::vector<double> vals;
+        vals.clear();
         std::stringstream ss(line);
         std::string cell;
         while (std::getline(ss, cell, ','))
@@ -1071,32 +1036,32 @@ std::vector<Point3> readParticleFile(CaseBody const& b, int dim, std::vector<dou
         Point3 p{0, 0, 0};
         for (int d = 0; d < dim; ++d)
             p[d] = vals[col[d]];
-        pts.push_back(p);
-        lines.push_back(lineNo);
+        double volume = 0.0;
         if (volCol >= 0)
         {
             if (!(vals[volCol] > 0.0))
                 failParticleFile(
                     b, lineNo, fmt::format("found volume {}, expected a number > 0", vals[volCol]));
-            volumes.push_back(vals[volCol]);
+            volume = vals[volCol];
         }
+        visit(p, volume, lineNo);
     }
-    checkParticleCloud(b, dim, pts, lines);
-    return pts;
 }
 
-std::vector<Point3> fillBody(CaseBody const& b, int dim, std::vector<double>& volumes,
-                             unsigned seed)
+// The points of a body, one visit(point, volume, line) each, in its order (volume 0: the
+// lattice's dx^dim; line 0: not from a file). Nothing is stored.
+void fillBody(CaseBody const& b, int dim, unsigned seed, std::function<void(Point3 const&, double, int)> const& visit)
 {
     double const dx = b.spacing;
+    auto lattice = [&](Point3 const& p, std::array<std::int64_t, 3> const&) { visit(p, 0.0, 0); };
     if (b.shape == "box")
-        return latticeBox(dim, b.lo, b.hi, dx, b.jitter, seed);
+        return forEachLatticePoint(dim, b.lo, b.hi, dx, b.jitter, seed, lattice);
     if (b.shape == "file")
-        return readParticleFile(b, dim, volumes);
+        return readParticleFile(b, dim, visit);
     if (b.shape == "mesh")
-        return fillMesh(*b.mesh, dx, b.jitter, seed);
+        return forEachMeshPoint(*b.mesh, dx, b.jitter, seed, [&](Point3 const& p) { visit(p, 0.0, 0); });
     // Cylinder / sphere: a lattice over the bounding box, cut to the shape.
-    Point3 lo = b.center, hi = b.center;
+    Point3 lo{0, 0, 0}, hi{0, 0, 0};
     int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;
     for (int d = 0; d < dim; ++d)
     {
@@ -1108,20 +1073,95 @@ std::vector<Point3> fillBody(CaseBody const& b, int dim, std::vector<double>& vo
         lo[d] = b.center[d] - b.radius;
         hi[d] = b.center[d] + b.radius;
     }
-    std::vector<Point3> out;
-    for (auto const& p : latticeBox(dim, lo, hi, dx, b.jitter, seed))
-    {
-        double r2 = 0.0;
-        for (int d = 0; d < dim; ++d)
-            if (d != along)
-                r2 += (p[d] - b.center[d]) * (p[d] - b.center[d]);
-        if (r2 <= b.radius * b.radius * (1.0 + 1e-12))
-            out.push_back(p);
-    }
-    return out;
+    forEachLatticePoint(dim, lo, hi, dx, b.jitter, seed,
+                        [&](Point3 const& p, std::array<std::int64_t, 3> const&)
+                        {
+                            double r2 = 0.0;
+                            for (int d = 0; d < dim; ++d)
+                                if (d != along)
+                                    r2 += (p[d] - b.center[d]) * (p[d] - b.center[d]);
+                            if (r2 <= b.radius * b.radius * (1.0 + 1e-12))
+                                visit(p, 0.0, 0);
+                        });
 }
 
-void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb)
+// The first of the errors the ranks found, by `order` (a global id or a line), on every rank.
+void agreeOrThrow(RunRanks const& ranks, std::string const& mine, long order)
+{
+    std::string const first = ranks.firstError(mine, mine.empty() ? std::numeric_limits<long>::max() : order);
+    if (!first.empty())
+        throw CaseError(first);
+}
+
+// A particle file's points (body b's rows in pb, the owned ones checked): no two closer than
+// 1e-6 of the spacing (a repeated row), and none without another point within 3 kernel radii
+// (3 x 2h: a stray point, a typo or other units, that would have no neighbours and blow up the
+// neighbour search's bounding box).
+void checkParticleCloud(CaseBody const& b, int bodyIndex, int dim, ParticleBuilder const& pb,
+                        std::vector<char> const& owned, RunRanks const& ranks)
+{
+    std::vector<Point3> points;
+    std::vector<int> lines;
+    std::vector<char> mine;
+    for (std::size_t i = 0; i < pb.size(); ++i)
+        if (pb.body[i] == bodyIndex)
+        {
+            points.push_back(pb.X[i]);
+            lines.push_back(pb.line[i]);
+            mine.push_back(owned[i]);
+        }
+    std::string error;
+    long at = 0;
+    double const same = 1e-6 * b.spacing;
+    {
+        PointGrid const fine(points, dim, b.spacing);
+        for (std::size_t i = 0; i < points.size() && error.empty(); ++i)
+        {
+            if (!mine[i])
+                continue;
+            std::size_t other = i;
+            bool const repeated = fine.anyNear(i,
+                                               [&](std::size_t j)
+                                               {
+                                                   other = j;
+                                                   return distance(points[i], points[j]) < same &&
+                                                          lines[j] < lines[i];
+                                               });
+            if (repeated) // reported at the second of the two rows
+            {
+                at = lines[i];
+                error = particleFileError(
+                    b, lines[i],
+                    fmt::format("found the point {} again ({} of line {}, {:.3g} m away), "
+                                "expected points at least 1e-6 of the spacing ({:.3g} m) "
+                                "apart: remove the repeated row",
+                                formatPoint(points[i], dim), formatPoint(points[other], dim), lines[other],
+                                distance(points[i], points[other]), same));
+            }
+        }
+    }
+    agreeOrThrow(ranks, error, at);
+    if (ranks.sum(long(std::count(mine.begin(), mine.end(), char(1)))) < 2)
+        return;
+    double const reach = 3.0 * 2.0 * b.hFactor * b.spacing;
+    PointGrid const coarse(points, dim, reach);
+    for (std::size_t i = 0; i < points.size() && error.empty(); ++i)
+        if (mine[i] &&
+            !coarse.anyNear(i, [&](std::size_t j) { return distance(points[i], points[j]) <= reach; }))
+        {
+            at = lines[i];
+            error = particleFileError(
+                b, lines[i],
+                fmt::format("found the point {} with no other point within 3 kernel radii "
+                            "(3 x 2h = {:.4g} m), expected every point near the rest of the body "
+                            "(a stray row, a typo, or a coordinate in other units?)",
+                            formatPoint(points[i], dim), reach));
+        }
+    agreeOrThrow(ranks, error, at);
+}
+
+void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb, std::vector<char> const& owned,
+                  RunRanks const& ranks)
 {
     // Particles of different bodies closer than half the smaller spacing: the bodies overlap.
     double maxSpacing = 0.0;
@@ -1140,19 +1180,21 @@ void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb)
     for (std::size_t i = 0; i < pb.size(); ++i)
         grid[key(pb.X[i], zero)].push_back(int(i));
     int const r[3] = {1, c.dim >= 2 ? 1 : 0, c.dim >= 3 ? 1 : 0};
-    for (std::size_t i = 0; i < pb.size(); ++i)
+    std::string error;
+    long at = 0;
+    for (std::size_t i = 0; i < pb.size() && error.empty(); ++i)
         for (int a = -r[0]; a <= r[0]; ++a)
             for (int b = -r[1]; b <= r[1]; ++b)
                 for (int e = -r[2]; e <= r[2]; ++e)
                 {
                     int off[3] = {a, b, e};
                     auto it = grid.find(key(pb.X[i], off));
-                    if (it == grid.end())
+                    if (it == grid.end() || !error.empty())
                         continue;
                     for (int j : it->second)
                     {
-                        int const bi = pb.body[i], bj = pb.body[j];
-                        if (bi >= bj)
+                        int const bi = pb.body[i], bj = pb.body[std::size_t(j)];
+                        if (bi >= bj || !(owned[i] || owned[std::size_t(j)]))
                             continue;
                         double const limit =
                             0.5 * std::min(c.bodies[bi].spacing, c.bodies[bj].spacing);
@@ -1160,7 +1202,10 @@ void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb)
                         for (int d = 0; d < 3; ++d)
                             d2 += (pb.X[i][d] - pb.X[j][d]) * (pb.X[i][d] - pb.X[j][d]);
                         if (d2 < limit * limit)
-                            throw CaseError(fmt::format(
+                        {
+                            // The first by i, and the rank that owns i (it sees every j of i's).
+                            at = 2 * long(pb.gid[i]) + (owned[i] ? 0 : 1);
+                            error = fmt::format(
                                 "{}: key 'bodies': bodies '{}' and '{}' overlap at the start: "
                                 "particles at ({:.6g}, "
                                 "{:.6g}, {:.6g}) and ({:.6g}, {:.6g}, {:.6g}) are {:.3g} m apart, "
@@ -1168,75 +1213,126 @@ void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb)
                                 "half the smaller spacing ({:.3g} m); move or shrink one of them",
                                 c.bodies[bj].where, c.bodies[bi].name, c.bodies[bj].name,
                                 pb.X[i][0], pb.X[i][1], pb.X[i][2], pb.X[j][0], pb.X[j][1],
-                                pb.X[j][2], std::sqrt(d2), limit));
+                                pb.X[j][2], std::sqrt(d2), limit);
+                            break;
+                        }
                     }
                 }
+    agreeOrThrow(ranks, error, at);
 }
 } // namespace
 
-ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit)
+CaseParticles buildCaseParticles(DynamicsCase const& c, MemoryLimit const& limit, ParticleKeep const& keep,
+                                 int ranks)
 {
-    checkCaseSize(c, limit);
-    ParticleBuilder pb(c.dim);
+    checkCaseSize(c, limit, ranks);
+    CaseParticles out{ParticleBuilder(c.dim), 0, {}};
+    auto& pb = out.particles;
+    // What the checks count: every rank sees every point (kept or not), so these need no messages.
+    struct PlaneCount
+    {
+        long below = 0, above = 0;
+        std::vector<long> nearOther; // particles within 2h of this plane and of earlier plane e
+    };
+    std::vector<PlaneCount> planes(c.boundaries.size());
+    for (std::size_t k = 0; k < c.boundaries.size(); ++k)
+        planes[k].nearOther.assign(k, 0);
+    std::vector<long> selected(c.boundaries.size(), 0);
+    std::vector<ProbeSelection> probes(c.probes.size());
+    double maxH = 0.0;
+    for (auto const& b : c.bodies)
+        maxH = std::max(maxH, b.hFactor * b.spacing);
+    GlobalId gid = 0;
     for (std::size_t b = 0; b < c.bodies.size(); ++b)
     {
         auto const& body = c.bodies[b];
-        std::vector<double> volumes;
-        auto const pts = fillBody(body, c.dim, volumes, unsigned(b + 1));
-        if (pts.empty())
+        GlobalId const first = gid;
+        double const rho0 = body.model.material.rho0;
+        double const latticeMass = rho0 * std::pow(body.spacing, c.dim);
+        fillBody(body, c.dim, unsigned(b + 1),
+                 [&](Point3 const& p, double volume, int line)
+                 {
+                     GlobalId const g = gid++;
+                     if (c.axisymmetric && !(p[0] > 0.0))
+                         throw CaseError(fmt::format(
+                             "{}: key '{}': body '{}' has a particle at r = x = {} m (found a particle on or "
+                             "below the axis in an axisymmetric case, expected every particle at r > 0: "
+                             "the axis r = 0 is a mirror plane)",
+                             body.shape == "file" ? body.fileWhere : body.where,
+                             body.path + (body.shape == "file" ? ".file" : ""), body.name, p[0]));
+                     for (std::size_t k = 0; k < c.boundaries.size(); ++k)
+                     {
+                         auto const& bc = c.boundaries[k];
+                         if (bc.type == "symmetry_plane")
+                         {
+                             planes[k].below += p[bc.axis] <= bc.position;
+                             planes[k].above += p[bc.axis] >= bc.position;
+                             for (std::size_t e = 0; e < k; ++e)
+                             {
+                                 auto const& other = c.boundaries[e];
+                                 planes[k].nearOther[e] += other.type == "symmetry_plane" && other.axis == bc.axis &&
+                                                        std::fabs(p[bc.axis] - bc.position) < 2.0 * maxH &&
+                                                        std::fabs(p[bc.axis] - other.position) < 2.0 * maxH;
+                             }
+                         }
+                         else
+                             selected[k] += bc.region.contains(p, int(b), c.dim);
+                     }
+                     for (std::size_t k = 0; k < c.probes.size(); ++k)
+                     {
+                         auto const& q = c.probes[k];
+                         auto& s = probes[k];
+                         if (q.atPoint)
+                         {
+                             double d2 = 0.0;
+                             for (int d = 0; d < c.dim; ++d)
+                                 d2 += (p[d] - q.point[d]) * (p[d] - q.point[d]);
+                             if (d2 < s.distance2)
+                             {
+                                 s.distance2 = d2;
+                                 s.nearest = g;
+                                 s.nearestX = p;
+                                 s.nearestH = body.hFactor * body.spacing;
+                                 s.firstBody = int(b);
+                             }
+                         }
+                         else if (q.region.contains(p, int(b), c.dim))
+                         {
+                             if (s.count++ == 0)
+                                 s.firstBody = int(b);
+                         }
+                     }
+                     if (keep && !keep(p, g))
+                         return;
+                     double const m = (volume > 0.0 ? rho0 * volume : latticeMass) *
+                                      (c.axisymmetric ? p[0] : 1.0); // axisymmetric: per radian, rho0 R A
+                     pb.add(p, int(b), m, rho0, body.hFactor * body.spacing, body.velocity, g, line);
+                 });
+        if (gid == first)
             throw CaseError(body.where + ": key 'bodies[" + std::to_string(b) + "]': body '" +
                             body.name + "' has no particles (found a " + body.shape +
                             " smaller than its spacing or an empty file, expected at least one "
                             "particle: make the "
                             "body larger or the spacing smaller)");
-        std::size_t const first = pb.addBody(pts, int(b), body.spacing, body.model.material.rho0,
-                                             body.hFactor, body.velocity);
-        for (std::size_t k = 0; k < volumes.size(); ++k)
-            pb.mass[first + k] = body.model.material.rho0 * volumes[k];
-        if (c.axisymmetric)
-        {
-            for (std::size_t k = 0; k < pts.size(); ++k)
-                if (!(pts[k][0] > 0.0))
-                    throw CaseError(fmt::format(
-                        "{}: key '{}': body '{}' has a particle at r = x = {} m (found a particle on or "
-                        "below the axis in an axisymmetric case, expected every particle at r > 0: "
-                        "the axis r = 0 is a mirror plane)",
-                        body.shape == "file" ? body.fileWhere : body.where,
-                        body.path + (body.shape == "file" ? ".file" : ""), body.name, pts[k][0]));
-            pb.toMassPerRadian(first);
-        }
     }
-    if (c.bodies.size() > 1)
-        checkOverlap(c, pb);
+    out.total = gid;
     for (std::size_t k = 0; k < c.boundaries.size(); ++k)
     {
         auto const& bc = c.boundaries[k];
         if (bc.type == "symmetry_plane")
         {
-            std::size_t below = 0, above = 0;
-            for (std::size_t i = 0; i < pb.size(); ++i)
-            {
-                below += pb.X[i][bc.axis] <= bc.position;
-                above += pb.X[i][bc.axis] >= bc.position;
-            }
-            if (below > 0 && above > 0)
+            if (planes[k].below > 0 && planes[k].above > 0)
                 throw CaseError(fmt::format(
                     "{}: key 'boundary_conditions[{}]': symmetry plane '{}' at {} = {} m has {} "
                     "particle(s) at or below it and {} at or above it (expected every particle "
                     "strictly on one side: the plane is the body's mirror, e.g. its face)",
-                    bc.where, k, bc.name, axisChoices(c.dim)[bc.axis], bc.position, below, above));
+                    bc.where, k, bc.name, axisChoices(c.dim)[bc.axis], bc.position, planes[k].below,
+                    planes[k].above));
             // Mirror particles need one plane per axis within a particle's kernel radius.
-            double maxH = 0.0;
-            for (double h : pb.h)
-                maxH = std::max(maxH, h);
             for (std::size_t e = 0; e < k; ++e)
-            {
-                auto const& other = c.boundaries[e];
-                if (other.type != "symmetry_plane" || other.axis != bc.axis)
-                    continue;
-                for (std::size_t i = 0; i < pb.size(); ++i)
-                    if (std::fabs(pb.X[i][bc.axis] - bc.position) < 2.0 * maxH &&
-                        std::fabs(pb.X[i][bc.axis] - other.position) < 2.0 * maxH)
+                {
+                    auto const& other = c.boundaries[e];
+                    if (planes[k].nearOther[e] > 0)
                         throw CaseError(fmt::format(
                             "{}: key 'boundary_conditions[{}]': symmetry planes '{}' and '{}' are "
                             "{} m apart (expected more than two kernel radii, 2 x 2h = {:.4g} m: a "
@@ -1244,24 +1340,67 @@ ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit)
                             "body wider or the spacing smaller)",
                             bc.where, k, other.name, bc.name, std::fabs(bc.position - other.position),
                             4.0 * maxH));
-            }
+                }
             continue;
         }
-        std::size_t count = 0;
         for (std::size_t i = 0; i < pb.size(); ++i)
             if (bc.region.contains(pb.X[i], pb.body[i], c.dim))
-            {
                 pb.constrain(i, bc.mask, bc.velocity);
-                ++count;
-            }
-        if (count == 0)
+        if (selected[k] == 0)
             throw CaseError(
                 bc.where + ": key 'boundary_conditions[" + std::to_string(k) +
                 "]': boundary condition '" + bc.name +
                 "' selects no particles (found an empty region, expected one that holds "
                 "reference positions of particles: check min/max and the body)");
     }
-    return pb;
+    for (std::size_t k = 0; k < c.probes.size(); ++k)
+    {
+        auto const& p = c.probes[k];
+        auto const& s = probes[k];
+        if (p.atPoint)
+        {
+            double const support = s.nearest >= 0 ? 2.0 * s.nearestH : 0.0;
+            if (s.nearest < 0 || std::sqrt(s.distance2) > support)
+                throw CaseError(fmt::format(
+                    "{}: key '{}.at': probe '{}' at {} is {:.4g} m from the nearest particle (global "
+                    "id {} at {}), found a point outside the bodies, expected one within a kernel "
+                    "support (2h = {:.4g} m) of a particle",
+                    p.keyWhere, p.path, p.name, formatPoint(p.point, c.dim), std::sqrt(s.distance2), s.nearest,
+                    formatPoint(s.nearestX, c.dim), support));
+        }
+        else if (s.count == 0)
+            throw CaseError(p.keyWhere + ": key '" + p.path + ".region': probe '" + p.name +
+                            "' holds no particles (found an empty box, expected one that holds "
+                            "reference positions of particles)");
+    }
+    out.probes = probes;
+    return out;
+}
+
+void checkParticleNeighbours(DynamicsCase const& c, ParticleBuilder const& pb, std::vector<char> const& owned,
+                             RunRanks const& ranks)
+{
+    if (c.bodies.size() > 1)
+        checkOverlap(c, pb, owned, ranks);
+    for (std::size_t b = 0; b < c.bodies.size(); ++b)
+        if (c.bodies[b].shape == "file")
+            checkParticleCloud(c.bodies[b], int(b), c.dim, pb, owned, ranks);
+}
+
+double neighbourCheckReach(DynamicsCase const& c)
+{
+    double reach = 0.0;
+    for (auto const& b : c.bodies)
+        if (b.shape == "file")
+            reach = std::max(reach, 3.0 * 2.0 * b.hFactor * b.spacing);
+    return reach;
+}
+
+ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit)
+{
+    auto built = buildCaseParticles(c, limit);
+    checkParticleNeighbours(c, built.particles, std::vector<char>(built.particles.size(), 1), RunRanks(true));
+    return std::move(built.particles);
 }
 
 SolverSettings solverSettings(DynamicsCase const& c)
@@ -1301,48 +1440,8 @@ std::vector<BodyModel> bodyModels(DynamicsCase const& c)
     return m;
 }
 
-std::vector<long> probeParticles(CaseProbe const& p, ParticleBuilder const& b)
+bool ProbeSelection::holds(CaseProbe const& p, Point3 const& X, int b, GlobalId gid, int dim) const
 {
-    std::vector<long> out;
-    if (p.atPoint)
-    {
-        double best = 1e308;
-        long bi = -1;
-        for (std::size_t i = 0; i < b.size(); ++i)
-        {
-            double d2 = 0.0;
-            for (int d = 0; d < b.dim; ++d)
-                d2 += (b.X[i][d] - p.point[d]) * (b.X[i][d] - p.point[d]);
-            if (d2 < best)
-            {
-                best = d2;
-                bi = long(i);
-            }
-        }
-        double const support = bi >= 0 ? 2.0 * b.h[std::size_t(bi)] : 0.0;
-        if (bi < 0 || std::sqrt(best) > support)
-            throw CaseError(fmt::format(
-                "{}: key '{}.at': probe '{}' at {} is {:.4g} m from the nearest particle (global "
-                "id {} at {}), found a point outside the bodies, expected one within a kernel "
-                "support (2h = {:.4g} m) of a particle",
-                p.keyWhere, p.path, p.name, formatPoint(p.point, b.dim), std::sqrt(best), bi,
-                formatPoint(b.X[std::size_t(bi)], b.dim), support));
-        out.push_back(bi);
-        return out;
-    }
-    for (std::size_t i = 0; i < b.size(); ++i)
-        if (p.region.contains(b.X[i], b.body[i], b.dim))
-            out.push_back(long(i));
-    if (out.empty())
-        throw CaseError(p.keyWhere + ": key '" + p.path + ".region': probe '" + p.name +
-                        "' holds no particles (found an empty box, expected one that holds "
-                        "reference positions of particles)");
-    return out;
-}
-
-void validateBeforeRun(DynamicsCase const& c, ParticleBuilder const& pb)
-{
-    for (auto const& p : c.probes)
-        probeParticles(p, pb);
+    return p.atPoint ? gid == nearest : p.region.contains(X, b, dim);
 }
 } // namespace tlsph

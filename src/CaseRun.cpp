@@ -2,6 +2,7 @@
 
 #include "AtomicFile.hpp"
 #include "CaseModel.hpp"
+#include "CaseParticles.hpp"
 #include "CasePhysics.hpp"
 #include "Checkpoint.hpp"
 #include "OutputParticles.hpp"
@@ -137,24 +138,24 @@ struct ProbeState
 class ProbeReader
 {
   public:
-    ProbeReader(DynamicsCase const& c, ParticleBuilder const& pb, CaseSolver const& solver, RunRanks const& ranks)
+    ProbeReader(DynamicsCase const& c, std::vector<ProbeSelection> const& selections, CaseSolver const& solver,
+                RunRanks const& ranks)
         : case_(c), ranks_(ranks)
     {
-        auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), std::as_const(solver).particles().gid);
         // Owned particles only: mirror and halo particles carry their source's global id. On many
         // ranks a probe's particles are spread over them: each rank reads its own.
-        int const n = std::as_const(solver).particles().numOwned;
-        std::vector<int> localOf(pb.size(), -1);
-        for (int k = 0; k < n; ++k)
-            localOf[std::size_t(gid(k))] = k;
-        for (auto const& p : c.probes)
+        auto const& ps = std::as_const(solver).particles();
+        auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.gid);
+        auto X = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.X);
+        auto body = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), ps.body);
+        for (std::size_t k = 0; k < c.probes.size(); ++k)
         {
+            auto const& p = c.probes[k];
             ProbeState s;
-            auto const members = probeParticles(p, pb);
-            for (long g : members)
-                if (localOf[std::size_t(g)] >= 0)
-                    s.local.push_back(localOf[std::size_t(g)]);
-            s.count = long(members.size());
+            for (int i = 0; i < ps.numOwned; ++i)
+                if (selections[k].holds(p, {X(i, 0), X(i, 1), X(i, 2)}, body(i), gid(i), c.dim))
+                    s.local.push_back(i);
+            s.count = p.atPoint ? 1 : selections[k].count;
             probes_.push_back(s);
         }
     }
@@ -758,8 +759,23 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     std::ostream& log = !ranks.root() ? silent : options.log ? *options.log : std::cout;
     SignalGuard signals; // from the start: a signal during the setup stops after the first step
     auto const c = parseDynamicsCase(root);
-    auto const pb = buildParticles(c, memoryLimit(options.maxMemory));
-    validateBeforeRun(c, pb);
+    // The particles: all of them on one rank; on many, each rank its part and what lies near it.
+    CaseParticles whole{ParticleBuilder(c.dim), 0, {}};
+#ifdef TLSPH_HAVE_MPI
+    RankCaseParticles near;
+    if (ranks.many())
+        near = rankCaseParticles(c, memoryLimit(options.maxMemory), ranks);
+    else
+#endif
+    {
+        whole = buildCaseParticles(c, memoryLimit(options.maxMemory));
+        checkParticleNeighbours(c, whole.particles, std::vector<char>(whole.particles.size(), 1), ranks);
+    }
+#ifdef TLSPH_HAVE_MPI
+    std::vector<ProbeSelection> const& probeSelections = ranks.many() ? near.probes : whole.probes;
+#else
+    std::vector<ProbeSelection> const& probeSelections = whole.probes;
+#endif
 
     // Restart: which checkpoint, and which folder.
     std::string restartFile;
@@ -792,16 +808,18 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 #ifdef TLSPH_HAVE_MPI
         if (ranks.many()) // each rank its part of the particles and its halo (tlsph/RankParticles.hpp)
         {
-            auto const part = distributeParticles<DeviceMemory>(pb.build<Kokkos::HostSpace>(), solverSettings(c),
-                                                                ranks.comm());
+            auto const part = rankParticles<DeviceMemory>(near.particles, near.part, solverSettings(c), ranks.comm());
+            near.particles = ParticleSet<Kokkos::HostSpace>(); // the solver holds its copy
             return CaseSolver(part.particles, bodyModels(c), solverSettings(c), part.halo);
         }
 #endif
-        return CaseSolver(pb.build<DeviceMemory>(), bodyModels(c), solverSettings(c));
+        auto const all = whole.particles.build<DeviceMemory>();
+        whole.particles = ParticleBuilder(c.dim);
+        return CaseSolver(all, bodyModels(c), solverSettings(c));
     };
     CaseSolver solver = makeSolver();
     solver.setPhaseTiming(options.phaseTimers);
-    ProbeReader probes(c, pb, solver, ranks);
+    ProbeReader probes(c, probeSelections, solver, ranks);
     long const n = ranks.sum(long(std::as_const(solver).particles().numOwned));
     std::string const physics = casePhysics(root, c);
 
@@ -867,7 +885,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                 double dist2 = 0.0;
                 for (int d = 0; d < c.dim; ++d)
                     dist2 += (at[d] - (*p.arrivalFrom)[d]) * (at[d] - (*p.arrivalFrom)[d]);
-                int const b = pb.body[std::size_t(probeParticles(p, pb).front())];
+                int const b = probeSelections[k].firstBody;
                 double const cp = pWaveSpeed(c.bodies[b].model);
                 j["arrival_time"] = std::sqrt(dist2) / cp;
                 j["wave_speed"] = cp;
@@ -1017,7 +1035,6 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
 {
     auto const c = parseDynamicsCase(root);
     auto const pb = buildParticles(c, memoryLimit(maxMemory));
-    validateBeforeRun(c, pb);
     std::vector<long> perBody(c.bodies.size(), 0), constrained(c.bodies.size(), 0);
     for (std::size_t i = 0; i < pb.size(); ++i)
     {
@@ -1085,9 +1102,17 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         if (long(ranks) > n)
             throw std::invalid_argument(fmt::format("{}: --ranks {} is more ranks than the case's {} particles",
                                                     c.file, ranks, n));
+        // The bisection a run makes (CaseParticles.hpp), and Morton ranges by the rows' pairs.
+        auto const gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), std::as_const(solver).particles().gid);
+        auto const tree = caseBisection(c, pb, ranks);
+        std::vector<int> bisection(static_cast<std::size_t>(n));
+        for (long i = 0; i < n; ++i)
+            bisection[std::size_t(i)] = tree.partOf(position[std::size_t(i)], gid(i));
         for (auto const method : {PartitionMethod::MortonRanges, PartitionMethod::CoordinateBisection})
         {
-            auto const part = partitionParticles(position, weight, ranks, c.dim, method);
+            auto const part = method == PartitionMethod::CoordinateBisection
+                                  ? bisection
+                                  : partitionParticles(position, weight, ranks, c.dim, method);
             auto halos = partHalos(part, ranks, list, ghostSource);
             for (int r = 0; r < ranks; ++r) // what a run holds: the halo's second layer too
             {

@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <limits>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -18,61 +21,260 @@ char const* partitionMethodName(PartitionMethod m)
 
 namespace
 {
-// Recursive coordinate bisection of `ids` into parts first .. first + parts - 1.
-void bisect(std::vector<std::array<double, 3>> const& X, std::vector<double> const& weight, int dim,
-            std::vector<int>& ids, std::size_t begin, std::size_t end, int first, int parts, std::vector<int>& out)
+// The doubles' order as unsigned integers (for the bisection of a coordinate).
+std::uint64_t orderedKey(double x)
 {
-    if (parts == 1)
-    {
-        for (std::size_t k = begin; k < end; ++k)
-            out[std::size_t(ids[k])] = first;
-        return;
-    }
-    // The longest extent of the part's bounding box (the lowest axis on a tie).
-    int axis = 0;
-    double longest = -1.0;
-    for (int a = 0; a < dim; ++a)
-    {
-        double lo = X[std::size_t(ids[begin])][a], hi = lo;
-        for (std::size_t k = begin; k < end; ++k)
-        {
-            lo = std::min(lo, X[std::size_t(ids[k])][a]);
-            hi = std::max(hi, X[std::size_t(ids[k])][a]);
-        }
-        if (hi - lo > longest)
-        {
-            longest = hi - lo;
-            axis = a;
-        }
-    }
-    // Sorted along it (the index breaks ties: lattice planes hold many equal coordinates).
-    std::sort(ids.begin() + long(begin), ids.begin() + long(end), [&](int a, int b) {
-        double const xa = X[std::size_t(a)][axis], xb = X[std::size_t(b)][axis];
-        return xa < xb || (xa == xb && a < b);
-    });
-    int const leftParts = parts / 2;
-    double total = 0.0;
-    for (std::size_t k = begin; k < end; ++k)
-        total += weight[std::size_t(ids[k])];
-    double const target = total * double(leftParts) / double(parts);
-    // The cut nearest the target weight that leaves each side at least one particle per part.
-    std::size_t const lowest = begin + std::size_t(leftParts), highest = end - std::size_t(parts - leftParts);
-    std::size_t cut = lowest;
-    double sum = 0.0, best = -1.0;
-    for (std::size_t k = begin; k <= highest; ++k)
-    {
-        if (k >= lowest && (best < 0.0 || std::fabs(sum - target) < best))
-        {
-            best = std::fabs(sum - target);
-            cut = k;
-        }
-        if (k < end)
-            sum += weight[std::size_t(ids[k])];
-    }
-    bisect(X, weight, dim, ids, begin, cut, first, leftParts, out);
-    bisect(X, weight, dim, ids, cut, end, first + leftParts, parts - leftParts, out);
+    std::uint64_t u;
+    std::memcpy(&u, &x, sizeof u);
+    return (u >> 63) ? ~u : (u | (std::uint64_t(1) << 63));
+}
+double fromOrderedKey(std::uint64_t k)
+{
+    std::uint64_t const u = (k >> 63) ? (k & ~(std::uint64_t(1) << 63)) : ~k;
+    double x;
+    std::memcpy(&x, &u, sizeof x);
+    return x;
 }
 } // namespace
+
+int BisectionTree::partOf(std::array<double, 3> const& X, GlobalId gid) const
+{
+    int n = 0;
+    while (nodes[std::size_t(n)].axis >= 0)
+    {
+        auto const& node = nodes[std::size_t(n)];
+        std::uint64_t const k = orderedKey(X[std::size_t(node.axis)]), cut = orderedKey(node.value);
+        n = (k < cut || (k == cut && gid < node.gidBound)) ? node.left : node.right;
+    }
+    return nodes[std::size_t(n)].firstPart;
+}
+
+std::array<std::array<double, 3>, 2> BisectionTree::box(int part) const
+{
+    double const inf = std::numeric_limits<double>::infinity();
+    std::array<std::array<double, 3>, 2> b{{{-inf, -inf, -inf}, {inf, inf, inf}}};
+    int n = 0;
+    while (nodes[std::size_t(n)].axis >= 0)
+    {
+        auto const& node = nodes[std::size_t(n)];
+        auto const& left = nodes[std::size_t(node.left)];
+        std::size_t const a = std::size_t(node.axis);
+        if (part < left.firstPart + left.parts)
+        {
+            b[1][a] = std::min(b[1][a], node.value);
+            n = node.left;
+        }
+        else
+        {
+            b[0][a] = std::max(b[0][a], node.value);
+            n = node.right;
+        }
+    }
+    return b;
+}
+
+double BisectionTree::distanceTo(int part, std::array<double, 3> const& X, int dim) const
+{
+    auto const b = box(part);
+    double d2 = 0.0;
+    for (std::size_t a = 0; a < std::size_t(dim); ++a)
+    {
+        double const out = X[a] < b[0][a] ? b[0][a] - X[a] : X[a] > b[1][a] ? X[a] - b[1][a] : 0.0;
+        d2 += out * out;
+    }
+    return std::sqrt(d2);
+}
+
+BisectionTree bisectionTree(std::vector<std::array<double, 3>> const& X, std::vector<GlobalId> const& gid,
+                            std::vector<double> const& weight, int parts, int dim, PointReductions const& reduce)
+{
+    std::size_t const n = X.size();
+    if (parts < 1)
+        throw std::invalid_argument("tlsph::bisectionTree: " + std::to_string(parts) + " parts; at least 1 is needed");
+    if (gid.size() != n || weight.size() != n)
+        throw std::invalid_argument("tlsph::bisectionTree: " + std::to_string(n) + " points, " +
+                                    std::to_string(gid.size()) + " ids and " + std::to_string(weight.size()) +
+                                    " weights");
+    auto sum = [&](std::vector<double>& v) { if (reduce.sum) reduce.sum(v); };
+    auto max = [&](std::vector<double>& v) { if (reduce.max) reduce.max(v); };
+    BisectionTree tree;
+    tree.nodes.push_back({0, parts});
+    std::vector<int> node(n, 0); // every point's node
+    std::vector<int> active;     // the nodes to cut at this level
+    if (parts > 1)
+        active.push_back(0);
+    while (!active.empty())
+    {
+        std::size_t const G = active.size();
+        std::vector<int> group(tree.nodes.size(), -1);
+        for (std::size_t g = 0; g < G; ++g)
+            group[std::size_t(active[g])] = int(g);
+        auto groupOf = [&](std::size_t i) { return group[std::size_t(node[i])]; };
+        // Each group's bounding box (the maxima of x and -x), largest id, weight and count.
+        double const inf = std::numeric_limits<double>::infinity();
+        std::vector<double> box(G * 7, -inf), totals(G * 2, 0.0);
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            int const g = groupOf(i);
+            if (g < 0)
+                continue;
+            for (std::size_t a = 0; a < 3; ++a)
+            {
+                box[std::size_t(g) * 7 + a] = std::max(box[std::size_t(g) * 7 + a], X[i][a]);
+                box[std::size_t(g) * 7 + 3 + a] = std::max(box[std::size_t(g) * 7 + 3 + a], -X[i][a]);
+            }
+            box[std::size_t(g) * 7 + 6] = std::max(box[std::size_t(g) * 7 + 6], double(gid[i]));
+            totals[std::size_t(g) * 2] += weight[i];
+            totals[std::size_t(g) * 2 + 1] += 1.0;
+        }
+        max(box);
+        sum(totals);
+        std::vector<int> axis(G, 0);
+        std::vector<double> target(G);
+        std::vector<std::uint64_t> lo(G), hi(G);
+        for (std::size_t g = 0; g < G; ++g)
+        {
+            auto const& nd = tree.nodes[std::size_t(active[g])];
+            if (totals[g * 2 + 1] < double(nd.parts))
+                throw std::invalid_argument("tlsph::bisectionTree: " + std::to_string(long(totals[g * 2 + 1])) +
+                                            " particles for " + std::to_string(nd.parts) + " parts; each part needs one");
+            double longest = -1.0;
+            for (int a = 0; a < dim; ++a)
+            {
+                double const extent = box[g * 7 + std::size_t(a)] + box[g * 7 + 3 + std::size_t(a)];
+                if (extent > longest)
+                {
+                    longest = extent;
+                    axis[g] = a;
+                }
+            }
+            target[g] = totals[g * 2] * double(nd.parts / 2) / double(nd.parts);
+            lo[g] = orderedKey(-box[g * 7 + 3 + std::size_t(axis[g])]);
+            hi[g] = orderedKey(box[g * 7 + std::size_t(axis[g])]);
+        }
+        auto key = [&](std::size_t i, std::size_t g) { return orderedKey(X[i][std::size_t(axis[g])]); };
+        // The plane: the smallest coordinate c with the weight at or below c reaching the target.
+        std::vector<double> below(G);
+        auto converged = [&](auto const& l, auto const& h) {
+            for (std::size_t g = 0; g < G; ++g)
+                if (l[g] < h[g])
+                    return false;
+            return true;
+        };
+        while (!converged(lo, hi))
+        {
+            std::vector<std::uint64_t> mid(G);
+            for (std::size_t g = 0; g < G; ++g)
+                mid[g] = lo[g] + (hi[g] - lo[g]) / 2;
+            std::fill(below.begin(), below.end(), 0.0);
+            for (std::size_t i = 0; i < n; ++i)
+            {
+                int const g = groupOf(i);
+                if (g >= 0 && key(i, std::size_t(g)) <= mid[std::size_t(g)])
+                    below[std::size_t(g)] += weight[i];
+            }
+            sum(below);
+            for (std::size_t g = 0; g < G; ++g)
+                if (lo[g] < hi[g])
+                {
+                    if (below[g] >= target[g])
+                        hi[g] = mid[g];
+                    else
+                        lo[g] = mid[g] + 1;
+                }
+        }
+        std::vector<std::uint64_t> const plane = lo;
+        // In the plane: the smallest id with the weight at or below (plane, id) reaching the target.
+        std::vector<GlobalId> glo(G, 0), ghi(G);
+        for (std::size_t g = 0; g < G; ++g)
+            ghi[g] = GlobalId(box[g * 7 + 6]);
+        while (!converged(glo, ghi))
+        {
+            std::vector<GlobalId> mid(G);
+            for (std::size_t g = 0; g < G; ++g)
+                mid[g] = glo[g] + (ghi[g] - glo[g]) / 2;
+            std::fill(below.begin(), below.end(), 0.0);
+            for (std::size_t i = 0; i < n; ++i)
+            {
+                int const g = groupOf(i);
+                if (g < 0)
+                    continue;
+                std::uint64_t const k = key(i, std::size_t(g));
+                if (k < plane[std::size_t(g)] || (k == plane[std::size_t(g)] && gid[i] <= mid[std::size_t(g)]))
+                    below[std::size_t(g)] += weight[i];
+            }
+            sum(below);
+            for (std::size_t g = 0; g < G; ++g)
+                if (glo[g] < ghi[g])
+                {
+                    if (below[g] >= target[g])
+                        ghi[g] = mid[g];
+                    else
+                        glo[g] = mid[g] + 1;
+                }
+        }
+        // The cut before or after that particle, whichever is nearer the target (before on a tie).
+        std::vector<double> sides(G * 4, 0.0); // weight before, weight up to it, count before, count up to it
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            int const g = groupOf(i);
+            if (g < 0)
+                continue;
+            std::uint64_t const k = key(i, std::size_t(g));
+            bool const less = k < plane[std::size_t(g)] || (k == plane[std::size_t(g)] && gid[i] < glo[std::size_t(g)]);
+            bool const upTo = less || (k == plane[std::size_t(g)] && gid[i] == glo[std::size_t(g)]);
+            sides[std::size_t(g) * 4] += less ? weight[i] : 0.0;
+            sides[std::size_t(g) * 4 + 1] += upTo ? weight[i] : 0.0;
+            sides[std::size_t(g) * 4 + 2] += less ? 1.0 : 0.0;
+            sides[std::size_t(g) * 4 + 3] += upTo ? 1.0 : 0.0;
+        }
+        sum(sides);
+        std::vector<int> next;
+        std::vector<int> firstChild(G);
+        for (std::size_t g = 0; g < G; ++g)
+        {
+            int const id = active[g];
+            int const first = tree.nodes[std::size_t(id)].firstPart, all = tree.nodes[std::size_t(id)].parts;
+            int const leftParts = all / 2;
+            bool before = std::fabs(sides[g * 4] - target[g]) <= std::fabs(sides[g * 4 + 1] - target[g]);
+            // Each side keeps a particle per part.
+            double const count = totals[g * 2 + 1];
+            auto fits = [&](double left) { return left >= leftParts && count - left >= all - leftParts; };
+            if (before && !fits(sides[g * 4 + 2]))
+                before = false;
+            else if (!before && !fits(sides[g * 4 + 3]))
+                before = true;
+            if (!fits(sides[g * 4 + (before ? 2 : 3)]))
+                throw std::invalid_argument("tlsph::bisectionTree: a cut leaves a part without particles (" +
+                                            std::to_string(long(count)) + " particles for " + std::to_string(all) +
+                                            " parts)");
+            auto& nd = tree.nodes[std::size_t(id)];
+            nd.axis = axis[g];
+            nd.value = fromOrderedKey(plane[g]);
+            nd.gidBound = before ? glo[g] : glo[g] + 1;
+            firstChild[g] = int(tree.nodes.size());
+            nd.left = firstChild[g];
+            nd.right = firstChild[g] + 1;
+            tree.nodes.push_back({first, leftParts});
+            tree.nodes.push_back({first + leftParts, all - leftParts});
+            if (leftParts > 1)
+                next.push_back(firstChild[g]);
+            if (all - leftParts > 1)
+                next.push_back(firstChild[g] + 1);
+        }
+        for (std::size_t i = 0; i < n; ++i)
+        {
+            int const g = groupOf(i);
+            if (g < 0)
+                continue;
+            auto const& nd = tree.nodes[std::size_t(node[i])];
+            std::uint64_t const k = key(i, std::size_t(g)), cut = orderedKey(nd.value);
+            node[i] = (k < cut || (k == cut && gid[i] < nd.gidBound)) ? nd.left : nd.right;
+        }
+        active = next;
+    }
+    return tree;
+}
 
 std::vector<int> partitionParticles(std::vector<std::array<double, 3>> const& X, std::vector<double> const& weight,
                                     int parts, int dim, PartitionMethod method)
@@ -103,9 +305,11 @@ std::vector<int> partitionParticles(std::vector<std::array<double, 3>> const& X,
         }
         return out;
     }
-    std::vector<int> ids(n);
-    std::iota(ids.begin(), ids.end(), 0);
-    bisect(X, weight, dim, ids, 0, n, 0, parts, out);
+    std::vector<GlobalId> gid(n);
+    std::iota(gid.begin(), gid.end(), GlobalId(0));
+    auto const tree = bisectionTree(X, gid, weight, parts, dim);
+    for (std::size_t i = 0; i < n; ++i)
+        out[i] = tree.partOf(X[i], gid[i]);
     return out;
 }
 

@@ -60,8 +60,8 @@ double crossing(TriangleMesh const& mesh, std::array<std::size_t, 3> const& t, d
 }
 } // namespace
 
-std::vector<std::array<double, 3>> fillMesh(TriangleMesh const& mesh, double dx, double jitter,
-                                            unsigned seed, MeshFillStatistics* stats)
+void forEachMeshPoint(TriangleMesh const& mesh, double dx, double jitter, unsigned seed,
+                      std::function<void(std::array<double, 3> const&)> const& visit, MeshFillStatistics* stats)
 {
     Kokkos::Timer timer;
     std::array<double, 3> lo, hi;
@@ -106,15 +106,16 @@ std::vector<std::array<double, 3>> fillMesh(TriangleMesh const& mesh, double dx,
             forLines(mesh.triangles[tri], [&](long line) { bins[std::size_t(fill[std::size_t(line)]++)] = tri; });
     }
 
-    // One ray per line, lines in parallel; each writes only its own flags.
-    std::vector<char> inside(std::size_t(lines * n[0]), 0);
+    // One ray per line, lines in parallel: each line's sorted crossings (a surface's worth of
+    // numbers, not a flag per lattice point).
+    std::vector<std::vector<double>> crossings(static_cast<std::size_t>(lines));
     Kokkos::parallel_for(
         "tlsph::fillMesh::lines", Kokkos::RangePolicy<Kokkos::DefaultHostExecutionSpace>(0, lines),
         [&](long line)
         {
             long const j = line % n[1], k = line / n[1];
             double const py = lo[1] + (double(j) + 0.5) * dx, pz = lo[2] + (double(k) + 0.5) * dx;
-            std::vector<double> xs;
+            auto& xs = crossings[std::size_t(line)];
             for (long b = offsets[std::size_t(line)]; b < offsets[std::size_t(line) + 1]; ++b)
             {
                 double const x = crossing(mesh, mesh.triangles[bins[std::size_t(b)]], py, pz);
@@ -122,30 +123,36 @@ std::vector<std::array<double, 3>> fillMesh(TriangleMesh const& mesh, double dx,
                     xs.push_back(x);
             }
             std::sort(xs.begin(), xs.end());
-            std::size_t before = 0;
-            for (long i = 0; i < n[0]; ++i)
-            {
-                double const px = lo[0] + (double(i) + 0.5) * dx;
-                while (before < xs.size() && xs[before] < px)
-                    ++before;
-                inside[std::size_t(line * n[0] + i)] = char(before % 2);
-            }
         });
 
-    auto const lattice = latticeBox(3, lo, hi, dx, jitter, seed);
-    if (lattice.size() != inside.size())
-        throw std::logic_error("tlsph::fillMesh: lattice size mismatch");
-    std::vector<std::array<double, 3>> out;
-    for (std::size_t p = 0; p < lattice.size(); ++p)
-        if (inside[p])
-            out.push_back(lattice[p]);
+    long latticePoints = 0, inside = 0;
+    forEachLatticePoint(3, lo, hi, dx, jitter, seed,
+                        [&](std::array<double, 3> const& p, std::array<std::int64_t, 3> const& c)
+                        {
+                            ++latticePoints;
+                            auto const& xs = crossings[std::size_t(c[2] * n[1] + c[1])];
+                            double const px = lo[0] + (double(c[0]) + 0.5) * dx; // the unjittered centre
+                            auto const before = std::lower_bound(xs.begin(), xs.end(), px) - xs.begin();
+                            if (before % 2 == 1)
+                            {
+                                ++inside;
+                                visit(p);
+                            }
+                        });
     if (stats)
     {
-        stats->latticePoints = long(lattice.size());
-        stats->inside = long(out.size());
+        stats->latticePoints = latticePoints;
+        stats->inside = inside;
         stats->lines = lines;
         stats->seconds = timer.seconds();
     }
+}
+
+std::vector<std::array<double, 3>> fillMesh(TriangleMesh const& mesh, double dx, double jitter,
+                                            unsigned seed, MeshFillStatistics* stats)
+{
+    std::vector<std::array<double, 3>> out;
+    forEachMeshPoint(mesh, dx, jitter, seed, [&](std::array<double, 3> const& p) { out.push_back(p); }, stats);
     return out;
 }
 } // namespace tlsph

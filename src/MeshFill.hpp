@@ -17,6 +17,7 @@
 #include "TriangleMesh.hpp"
 
 #include <array>
+#include <functional>
 #include <vector>
 
 namespace tlsph
@@ -28,7 +29,12 @@ struct MeshFillStatistics
 };
 
 // The lattice points (spacing dx, jittered by up to jitter * dx as latticeBox does, classified by
-// their unjittered cell centres) inside the closed mesh, in lattice order.
+// their unjittered cell centres) inside the closed mesh, in lattice order: visit(point) for each,
+// none stored (a body of any size streams through; the memory is the rays' crossings).
+void forEachMeshPoint(TriangleMesh const& mesh, double dx, double jitter, unsigned seed,
+                      std::function<void(std::array<double, 3> const&)> const& visit,
+                      MeshFillStatistics* stats = nullptr);
+// The same points in a vector.
 std::vector<std::array<double, 3>> fillMesh(TriangleMesh const& mesh, double dx, double jitter,
                                             unsigned seed, MeshFillStatistics* stats = nullptr);
 } // namespace tlsph

@@ -63,6 +63,24 @@ int RunRanks::max(int v) const
     return v;
 }
 
+double RunRanks::max(double v) const
+{
+#ifdef TLSPH_HAVE_MPI
+    if (many())
+        MPI_Allreduce(MPI_IN_PLACE, &v, 1, MPI_DOUBLE, MPI_MAX, comm_);
+#endif
+    return v;
+}
+
+void RunRanks::max(std::vector<double>& v) const
+{
+#ifdef TLSPH_HAVE_MPI
+    if (many())
+        MPI_Allreduce(MPI_IN_PLACE, v.data(), int(v.size()), MPI_DOUBLE, MPI_MAX, comm_);
+#endif
+    (void)v;
+}
+
 long RunRanks::fromRoot(long v) const
 {
 #ifdef TLSPH_HAVE_MPI
@@ -87,6 +105,30 @@ std::string RunRanks::firstError(std::string const& mine) const
     MPI_Bcast(out.data(), int(length), MPI_CHAR, first, comm_);
     return out;
 #else
+    return mine;
+#endif
+}
+
+std::string RunRanks::firstError(std::string const& mine, long order) const
+{
+#ifdef TLSPH_HAVE_MPI
+    if (!many())
+        return mine;
+    struct
+    {
+        long order;
+        int rank;
+    } first{mine.empty() ? std::numeric_limits<long>::max() : order, mine.empty() ? size_ : rank_};
+    MPI_Allreduce(MPI_IN_PLACE, &first, 1, MPI_LONG_INT, MPI_MINLOC, comm_);
+    if (first.rank >= size_)
+        return "";
+    long length = long(mine.size());
+    MPI_Bcast(&length, 1, MPI_LONG, first.rank, comm_);
+    std::string out = rank_ == first.rank ? mine : std::string(std::size_t(length), ' ');
+    MPI_Bcast(out.data(), int(length), MPI_CHAR, first.rank, comm_);
+    return out;
+#else
+    (void)order;
     return mine;
 #endif
 }

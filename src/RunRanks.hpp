@@ -50,6 +50,8 @@ class RunRanks
     long sum(long v) const;
     void sum(std::vector<double>& v) const; // in place, element by element
     int max(int v) const;
+    double max(double v) const;
+    void max(std::vector<double>& v) const; // in place, element by element
     long fromRoot(long v) const; // rank 0's value on every rank
     std::string fromRoot(std::string const& v) const;
     long sumBefore(long v) const; // the sum over the lower ranks (0 on rank 0)
@@ -57,6 +59,8 @@ class RunRanks
     std::vector<std::uint64_t> onRoot(std::vector<std::uint64_t> const& mine) const;
     // An error seen on some ranks, on every rank: the first such rank's message ("" if none).
     std::string firstError(std::string const& mine) const;
+    // The same, first by `order` (ties: the lower rank); a rank without an error passes "".
+    std::string firstError(std::string const& mine, long order) const;
 
     // This rank's rows of a file of `total` rows: whole units of fileUnitRows, dealt out in rank
     // order.

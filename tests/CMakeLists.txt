@@ -77,7 +77,8 @@ endif()
 if(TLSPH_HAVE_MPI)
   add_executable(tlsph_mpi_tests ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_main.cpp
     ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_halo.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_solver.cpp
-    ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_run.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_files.cpp)
+    ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_run.cpp ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_files.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/mpi/mpi_case_particles.cpp)
   target_include_directories(tlsph_mpi_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(tlsph_mpi_tests PRIVATE TLSPH_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   target_link_libraries(tlsph_mpi_tests PRIVATE tlsph GTest::gtest hdf5::hdf5)

@@ -56,7 +56,7 @@ std::string errorOf(std::string const& path)
         auto const root = tlsph::CaseNode::load(path);
         root.getChoice("problem", {"dynamics", "gradient_1d"}, std::string("dynamics"));
         auto const c = tlsph::parseDynamicsCase(root);
-        tlsph::validateBeforeRun(c, tlsph::buildParticles(c));
+        tlsph::buildParticles(c);
     }
     catch (tlsph::CaseError const& e)
     {

@@ -121,6 +121,17 @@ TEST(TLSPH_SUITE(Decomposition), PartsAreBalancedByPairsAndShapedAsPromised)
         double const mean = total / parts;
         auto const morton = partitionParticles(position, weight, parts, 3, PartitionMethod::MortonRanges);
         auto const rcb = partitionParticles(position, weight, parts, 3, PartitionMethod::CoordinateBisection);
+        // The cuts place every particle by its position and id alone, inside its part's box.
+        std::vector<GlobalId> id(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i)
+            id[std::size_t(i)] = i;
+        auto const tree = bisectionTree(position, id, weight, parts, 3);
+        EXPECT_EQ(tree.parts(), parts);
+        int misplaced = 0;
+        for (int i = 0; i < n; ++i)
+            misplaced += tree.partOf(position[std::size_t(i)], i) != rcb[std::size_t(i)] ||
+                         tree.distanceTo(rcb[std::size_t(i)], position[std::size_t(i)], 3) != 0.0;
+        EXPECT_EQ(misplaced, 0);
         std::vector<double> wm(static_cast<std::size_t>(parts), 0.0), wr(std::size_t(parts), 0.0);
         std::vector<std::array<double, 6>> box(static_cast<std::size_t>(parts), {1e9, 1e9, 1e9, -1e9, -1e9, -1e9});
         for (int i = 0; i < n; ++i)

@@ -9,15 +9,17 @@
 //   all bodies (tlsph/ParticleBuilder.hpp); a range is a union of octree cells;
 // - CoordinateBisection: recursive coordinate bisection (Berger & Bokhari, IEEE Trans. Comput.
 //   C-36 (1987) 570): cut the longest extent of the part's bounding box at the weighted median,
-//   give each side its share of the ranks, repeat. Every part is a box.
+//   give each side its share of the ranks, repeat. Every part is a box (BisectionTree).
 // The halo of a part: every particle its rows reach that another part owns; a mirror particle
 // counts as its source (the rank makes the mirror from the source it receives). It is what a
 // rank receives each step (positions and velocities, then F, P), so its size against the owned
 // particles is the communication per step. `tlsph check --ranks N` prints both partitions of a
 // case; docs/validation.md has them for the paper's examples.
 #include <tlsph/NeighborList.hpp>
+#include <tlsph/Types.hpp>
 
 #include <array>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,53 @@ char const* partitionMethodName(PartitionMethod m);
 // particles.
 std::vector<int> partitionParticles(std::vector<std::array<double, 3>> const& X, std::vector<double> const& weight,
                                     int parts, int dim, PartitionMethod method);
+
+// A recursive coordinate bisection as the cuts that make it. Every rank holds all the cuts (a few
+// per rank), so the part of a point follows from its reference position and global id alone,
+// and a part's box is known without its particles: a rank builds only its own particles and
+// those near its box (tlsph/RankParticles.hpp, the runner's CaseParticles).
+// A point is on the left of a cut when its coordinate along the cut's axis is below the cut's
+// value, or equal to it with a global id below the cut's gidBound (lattice planes hold many equal
+// coordinates: the id splits a plane, so that the parts balance to one particle).
+class BisectionTree
+{
+  public:
+    struct Node
+    {
+        int firstPart = 0, parts = 1;
+        int axis = -1; // -1: a leaf (one part)
+        double value = 0.0;
+        GlobalId gidBound = 0;
+        int left = -1, right = -1; // child nodes
+    };
+    std::vector<Node> nodes; // nodes[0]: the root
+
+    int parts() const { return nodes.empty() ? 0 : nodes[0].parts; }
+    int partOf(std::array<double, 3> const& X, GlobalId gid) const;
+    // The part's box, closed (points on a cut's plane may be on either side); unbounded where no
+    // cut bounds it.
+    std::array<std::array<double, 3>, 2> box(int part) const;
+    // The distance from X to the part's box in the first `dim` coordinates (0 inside).
+    double distanceTo(int part, std::array<double, 3> const& X, int dim) const;
+};
+
+// Sums and maxima, element by element and in place, over every process that holds some of the
+// points (empty: this process holds them all).
+struct PointReductions
+{
+    std::function<void(std::vector<double>&)> sum, max;
+};
+
+// The bisection of the points (each with its global id and weight; the points of all processes
+// together, each point on one process) into `parts` parts: at each level the longest extent of
+// a part's bounding box (the lowest axis on a tie) is cut where the weight on the left comes
+// nearest the left parts' share (the smaller side on a tie), found by bisecting the coordinate
+// and then the global id over the processes' sums. The result is the same on any number of
+// processes for weights that are whole numbers (their sums are exact). Throws
+// std::invalid_argument when a part would be empty.
+BisectionTree bisectionTree(std::vector<std::array<double, 3>> const& X, std::vector<GlobalId> const& gid,
+                            std::vector<double> const& weight, int parts, int dim,
+                            PointReductions const& reduce = {});
 
 struct PartHalo
 {

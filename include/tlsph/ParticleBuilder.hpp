@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace tlsph
@@ -15,6 +16,8 @@ struct ParticleBuilder
     std::vector<std::array<double, 3>> X, v, prescribedV;
     std::vector<double> mass, rho0, h;
     std::vector<int> body, constraint;
+    std::vector<GlobalId> gid; // global id: the particle's place among all of the problem's particles
+    std::vector<int> line;     // its row in a particle file (1: the header), 0 for lattice points
 
     explicit ParticleBuilder(int dimension) : dim(dimension) {}
 
@@ -28,17 +31,25 @@ struct ParticleBuilder
         std::size_t const first = X.size();
         double const m = density * std::pow(dx, dim);
         for (auto const& p : points)
-        {
-            X.push_back(p);
-            v.push_back(velocity);
-            prescribedV.push_back({0.0, 0.0, 0.0});
-            mass.push_back(m);
-            rho0.push_back(density);
-            h.push_back(hFactor * dx);
-            body.push_back(bodyIndex);
-            constraint.push_back(0);
-        }
+            add(p, bodyIndex, m, density, hFactor * dx, velocity, GlobalId(X.size()));
         return first;
+    }
+
+    // Adds one particle (a builder that holds only some of the problem's particles gives each its
+    // global id).
+    void add(std::array<double, 3> const& point, int bodyIndex, double particleMass, double density,
+             double smoothingLength, std::array<double, 3> const& velocity, GlobalId globalId, int fileLine = 0)
+    {
+        X.push_back(point);
+        v.push_back(velocity);
+        prescribedV.push_back({0.0, 0.0, 0.0});
+        mass.push_back(particleMass);
+        rho0.push_back(density);
+        h.push_back(smoothingLength);
+        body.push_back(bodyIndex);
+        constraint.push_back(0);
+        gid.push_back(globalId);
+        line.push_back(fileLine);
     }
 
     // Axisymmetric bodies (2D, x = r): the masses of particles [first, size()) become masses per
@@ -59,16 +70,18 @@ struct ParticleBuilder
     }
 
     // Builds the device particle set. With `sort`, particles are reordered along a Morton curve
-    // (global ids keep the insertion order, so output can be mapped back).
+    // over the box [lo, hi] (default: their bounding box; a builder of some of the problem's
+    // particles passes the problem's, so that every rank orders its particles as one rank would).
+    // Global ids keep the insertion order, so output can be mapped back.
     template <class MemorySpace>
-    ParticleSet<MemorySpace> build(bool sort = true) const
+    ParticleSet<MemorySpace> build(bool sort = true, std::optional<std::array<std::array<double, 3>, 2>> box = {}) const
     {
         int const n = int(X.size());
         std::vector<int> order(n);
         for (int i = 0; i < n; ++i)
             order[i] = i;
         if (sort)
-            order = mortonOrder(X);
+            order = box ? mortonOrder(X, (*box)[0], (*box)[1]) : mortonOrder(X);
         ParticleSet<MemorySpace> p(dim, n);
         auto Xh = Kokkos::create_mirror_view(p.X);
         auto vh = Kokkos::create_mirror_view(p.v);
@@ -93,7 +106,7 @@ struct ParticleBuilder
             hh(k) = h[i];
             bh(k) = body[i];
             ch(k) = constraint[i];
-            gh(k) = i;
+            gh(k) = gid[std::size_t(i)];
         }
         Kokkos::deep_copy(p.X, Xh);
         Kokkos::deep_copy(p.x, Xh);

@@ -1,15 +1,16 @@
 #pragma once
 // One rank's particles for a many-rank run (MPI): its part of a partition of the reference
 // configuration (tlsph/Decomposition.hpp, recursive coordinate bisection by default), then the
-// two halo layers its solver needs (tlsph/SolverRanks.hpp), with every field copied from the set
-// of all particles, and the halo's description for the Solver's constructor:
+// two halo layers its solver needs (tlsph/SolverRanks.hpp), with every field copied from the
+// particles it was given, and the halo's description for the Solver's constructor:
 //
-//   auto part = distributeParticles(all, settings, MPI_COMM_WORLD);
+//   auto part = rankParticles(near, partOfEach, settings, MPI_COMM_WORLD);
 //   Solver<Memory> solver(part.particles, bodies, settings, part.halo);
 //
-// For now every rank is given the set of all particles (built from the case on every rank) and
-// makes the reference list of all of them on the host, to cut it; the solver then holds only its
-// part. Building only a rank's part of the lattice bodies is the next step (docs: perf/README.md).
+// `near` is what a rank builds of the problem (the runner: src/CaseParticles.cpp): the particles
+// of its part and every particle within two kernel supports (4 h) of its part's box; no rank holds
+// every particle. distributeParticles does the same from the set of all particles (tests, the
+// perf harness).
 #ifdef TLSPH_HAVE_MPI
 #include <tlsph/Decomposition.hpp>
 #include <tlsph/MirrorGhosts.hpp>
@@ -34,43 +35,41 @@ struct RankParticles
     ParticleSet<MemorySpace> particles; // [owned | halo]
     RankHalo halo;
     RankLayout layout;       // local row -> global id, and the exchange lists
-    std::vector<int> part;   // the rank of every particle (global id order)
+    std::vector<int> part;   // the rank of every particle given
 };
 
-// `all`: every particle of the problem, owned (no ghosts), as the case builds them
-// (tlsph/ParticleBuilder.hpp): the partition and the layout number them by their index in it; `settings`: the problem's (its dimension and mirror planes).
-template <class MemorySpace, class AllMemory>
-RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all, SolverSettings const& settings,
-                                               MPI_Comm comm,
-                                               PartitionMethod method = PartitionMethod::CoordinateBisection)
+// `near`: this rank's particles and every particle within 4 h (two kernel supports, h the largest
+// smoothing length) of them, owned (no ghosts), in the order of the problem's Morton curve
+// (tlsph/ParticleBuilder.hpp; every rank then agrees on the order of what it exchanges);
+// `part`: the rank of each; `settings`: the problem's (its dimension and mirror planes).
+template <class MemorySpace>
+RankParticles<MemorySpace> rankParticles(ParticleSet<Kokkos::HostSpace> const& near, std::vector<int> const& part,
+                                         SolverSettings const& settings, MPI_Comm comm)
 {
     using Host = Kokkos::HostSpace;
     using HostExec = Kokkos::DefaultHostExecutionSpace;
-    int rank = 0, size = 1;
+    int rank = 0;
     MPI_Comm_rank(comm, &rank);
-    MPI_Comm_size(comm, &size);
-    if (all.numGhost != 0)
-        throw std::invalid_argument("tlsph::distributeParticles: the set of all particles has ghosts");
-    LocalIndex const n = all.numOwned;
-    int const dim = settings.dim;
-    // A host copy of every field.
-    ParticleSet<Host> global(all.dim, n);
-    ParticleSet<Host>::forEachField(
-        [](char const*, auto& to, auto const& from) { Kokkos::deep_copy(to, Kokkos::create_mirror_view_and_copy(Host(), from)); },
-        global, all);
-    // The reference list of all particles with their mirror particles, as the solver makes it.
+    if (near.numGhost != 0)
+        throw std::invalid_argument("tlsph::rankParticles: the particles given have ghosts");
+    LocalIndex const n = near.numOwned;
+    if (part.size() != std::size_t(n))
+        throw std::invalid_argument("tlsph::rankParticles: " + std::to_string(part.size()) + " parts for " +
+                                    std::to_string(n) + " particles");
+    // The reference list of the particles with their mirror particles, as the solver makes it.
     double maxH = 0.0;
     for (LocalIndex i = 0; i < n; ++i)
-        maxH = global.h(i) > maxH ? global.h(i) : maxH;
+        maxH = near.h(i) > maxH ? near.h(i) : maxH;
+    MPI_Allreduce(MPI_IN_PLACE, &maxH, 1, MPI_DOUBLE, MPI_MAX, comm); // the mirror layer of one rank
     MirrorGhosts<Host> ghosts;
     auto const planes = mirrorPlanes(settings);
-    ParticleSet<Host> withMirrors = planes.empty() ? global : addMirrorGhosts(global, planes, 2.0 * maxH, ghosts);
+    ParticleSet<Host> withMirrors = planes.empty() ? near : addMirrorGhosts(near, planes, 2.0 * maxH, ghosts);
     LocalIndex const total = withMirrors.numTotal();
-    Kokkos::View<double*, Host> radius("tlsph::distributeParticles::radius", total);
+    Kokkos::View<double*, Host> radius("tlsph::rankParticles::radius", total);
     for (LocalIndex i = 0; i < total; ++i)
         radius(i) = 2.0 * withMirrors.h(i);
     SearchOptions so;
-    so.dim = dim;
+    so.dim = settings.dim;
     so.includeSelf = true;
     so.filter = BodyFilter::SameBody;
     auto const list = hostCopy(buildNeighborList(HostExec(), withMirrors.X, radius, withMirrors.body, n, total, so));
@@ -79,22 +78,13 @@ RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all
         ghostSource[std::size_t(k)] = ghosts.source(k);
 
     RankParticles<MemorySpace> out;
-    std::vector<std::array<double, 3>> X(static_cast<std::size_t>(n));
-    std::vector<double> weight(static_cast<std::size_t>(n));
-    auto const rows = list.rows();
-    for (LocalIndex i = 0; i < n; ++i)
-    {
-        for (int c = 0; c < 3; ++c)
-            X[std::size_t(i)][std::size_t(c)] = global.X(i, c);
-        weight[std::size_t(i)] = rows.count(i); // the work of its row
-    }
-    out.part = partitionParticles(X, weight, size, dim, method);
-    out.layout = rankLayout(out.part, rank, list, ghostSource, 2);
+    out.part = part;
+    out.layout = rankLayout(part, rank, list, ghostSource, 2);
     auto const& layout = out.layout;
 
-    // This rank's particles: [owned | halo], every field copied from its global row.
+    // This rank's particles: [owned | halo], every field copied from its row in `near`.
     LocalIndex const local = LocalIndex(layout.gid.size());
-    out.particles = ParticleSet<MemorySpace>(all.dim, layout.numOwned, local - layout.numOwned);
+    out.particles = ParticleSet<MemorySpace>(near.dim, layout.numOwned, local - layout.numOwned);
     ParticleSet<MemorySpace>::forEachField(
         [&](char const*, auto& to, auto const& from)
         {
@@ -115,13 +105,60 @@ RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all
             }
             Kokkos::deep_copy(to, m);
         },
-        out.particles, global);
+        out.particles, near);
     out.halo.rows = layout.numRows - layout.numOwned;
     out.halo.particles = local - layout.numOwned;
     out.halo.comm = comm;
     for (std::size_t k = 0; k < layout.neighbourRanks.size(); ++k)
         out.halo.neighbours.push_back({layout.neighbourRanks[k], layout.send[k], layout.receive[k]});
     return out;
+}
+
+// The same from every particle of the problem, `all` (owned, no ghosts, in the order the case
+// builds them), partitioned here by their reference pairs.
+template <class MemorySpace, class AllMemory>
+RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all, SolverSettings const& settings,
+                                               MPI_Comm comm,
+                                               PartitionMethod method = PartitionMethod::CoordinateBisection)
+{
+    using Host = Kokkos::HostSpace;
+    using HostExec = Kokkos::DefaultHostExecutionSpace;
+    int size = 1;
+    MPI_Comm_size(comm, &size);
+    if (all.numGhost != 0)
+        throw std::invalid_argument("tlsph::distributeParticles: the set of all particles has ghosts");
+    LocalIndex const n = all.numOwned;
+    ParticleSet<Host> global(all.dim, n);
+    ParticleSet<Host>::forEachField(
+        [](char const*, auto& to, auto const& from) { Kokkos::deep_copy(to, Kokkos::create_mirror_view_and_copy(Host(), from)); },
+        global, all);
+    // The weight of a particle: the pairs of its row (its mirror particles' included).
+    double maxH = 0.0;
+    for (LocalIndex i = 0; i < n; ++i)
+        maxH = global.h(i) > maxH ? global.h(i) : maxH;
+    MirrorGhosts<Host> ghosts;
+    auto const planes = mirrorPlanes(settings);
+    ParticleSet<Host> withMirrors = planes.empty() ? global : addMirrorGhosts(global, planes, 2.0 * maxH, ghosts);
+    Kokkos::View<double*, Host> radius("tlsph::distributeParticles::radius", withMirrors.numTotal());
+    for (LocalIndex i = 0; i < withMirrors.numTotal(); ++i)
+        radius(i) = 2.0 * withMirrors.h(i);
+    SearchOptions so;
+    so.dim = settings.dim;
+    so.includeSelf = true;
+    so.filter = BodyFilter::SameBody;
+    auto const list =
+        hostCopy(buildNeighborList(HostExec(), withMirrors.X, radius, withMirrors.body, n, withMirrors.numTotal(), so));
+    auto const rows = list.rows();
+    std::vector<std::array<double, 3>> X(static_cast<std::size_t>(n));
+    std::vector<double> weight(static_cast<std::size_t>(n));
+    for (LocalIndex i = 0; i < n; ++i)
+    {
+        for (int c = 0; c < 3; ++c)
+            X[std::size_t(i)][std::size_t(c)] = global.X(i, c);
+        weight[std::size_t(i)] = rows.count(i);
+    }
+    return rankParticles<MemorySpace>(global, partitionParticles(X, weight, size, settings.dim, method), settings,
+                                      comm);
 }
 } // namespace tlsph
 #endif // TLSPH_HAVE_MPI

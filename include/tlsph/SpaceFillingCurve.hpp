@@ -38,9 +38,22 @@ inline std::uint64_t mortonCode(std::array<double, 3> const& p, std::array<doubl
     return code;
 }
 
-// Permutation that orders the points along the Morton curve: new position k holds old perm[k].
-// Ties keep their original order, so the result is deterministic.
-inline std::vector<int> mortonOrder(std::vector<std::array<double, 3>> const& points)
+// Permutation that orders the points along the Morton curve of the box [lo, hi]: new position k
+// holds old perm[k]. Ties keep their original order, so the result is deterministic.
+inline std::vector<int> mortonOrder(std::vector<std::array<double, 3>> const& points, std::array<double, 3> const& lo,
+                                    std::array<double, 3> const& hi)
+{
+    std::vector<std::uint64_t> codes(points.size());
+    for (std::size_t i = 0; i < points.size(); ++i)
+        codes[i] = mortonCode(points[i], lo, hi);
+    std::vector<int> perm(points.size());
+    std::iota(perm.begin(), perm.end(), 0);
+    std::stable_sort(perm.begin(), perm.end(), [&](int a, int b) { return codes[a] < codes[b]; });
+    return perm;
+}
+
+// The bounding box of the points.
+inline std::array<std::array<double, 3>, 2> boundingBox(std::vector<std::array<double, 3>> const& points)
 {
     std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
     if (!points.empty())
@@ -51,12 +64,13 @@ inline std::vector<int> mortonOrder(std::vector<std::array<double, 3>> const& po
             lo[d] = std::min(lo[d], p[d]);
             hi[d] = std::max(hi[d], p[d]);
         }
-    std::vector<std::uint64_t> codes(points.size());
-    for (std::size_t i = 0; i < points.size(); ++i)
-        codes[i] = mortonCode(points[i], lo, hi);
-    std::vector<int> perm(points.size());
-    std::iota(perm.begin(), perm.end(), 0);
-    std::stable_sort(perm.begin(), perm.end(), [&](int a, int b) { return codes[a] < codes[b]; });
-    return perm;
+    return {lo, hi};
+}
+
+// The order along the Morton curve of the points' bounding box.
+inline std::vector<int> mortonOrder(std::vector<std::array<double, 3>> const& points)
+{
+    auto const box = boundingBox(points);
+    return mortonOrder(points, box[0], box[1]);
 }
 } // namespace tlsph

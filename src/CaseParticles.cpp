@@ -1,0 +1,77 @@
+// A case's particles on one rank of a many-rank run (CaseParticles.hpp).
+#include "CaseParticles.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace tlsph
+{
+double partitionWeight(DynamicsCase const& c, int body)
+{
+    return std::round(estimateBodySize(c.bodies[std::size_t(body)], c.dim).pairsPerParticle);
+}
+
+BisectionTree caseBisection(DynamicsCase const& c, ParticleBuilder const& pb, int parts, PointReductions const& reduce)
+{
+    std::vector<double> perBody(c.bodies.size()), weight(pb.size());
+    for (std::size_t b = 0; b < c.bodies.size(); ++b)
+        perBody[b] = partitionWeight(c, int(b));
+    for (std::size_t i = 0; i < pb.size(); ++i)
+        weight[i] = perBody[std::size_t(pb.body[i])];
+    return bisectionTree(pb.X, pb.gid, weight, parts, c.dim, reduce);
+}
+
+RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& limit, RunRanks const& ranks)
+{
+    int const size = ranks.size(), rank = ranks.rank();
+    RankCaseParticles out;
+    PointReductions const reduce{[&](std::vector<double>& v) { ranks.sum(v); },
+                                 [&](std::vector<double>& v) { ranks.max(v); }};
+    // 1. A share of the particles: the cuts, and the problem's box (its Morton curve).
+    BisectionTree tree;
+    std::array<std::array<double, 3>, 2> box;
+    {
+        auto share = buildCaseParticles(
+            c, limit, [&](Point3 const&, GlobalId g) { return g % size == rank; }, size);
+        out.probes = share.probes;
+        out.total = share.total;
+        out.mostHeld = long(share.particles.size());
+        tree = caseBisection(c, share.particles, size, reduce);
+        double const inf = std::numeric_limits<double>::infinity();
+        std::vector<double> extent(6, -inf); // the maxima of X and -X
+        for (auto const& p : share.particles.X)
+            for (std::size_t d = 0; d < 3; ++d)
+            {
+                extent[d] = std::max(extent[d], p[d]);
+                extent[3 + d] = std::max(extent[3 + d], -p[d]);
+            }
+        ranks.max(extent);
+        for (std::size_t d = 0; d < 3; ++d)
+        {
+            box[0][d] = -extent[3 + d];
+            box[1][d] = extent[d];
+        }
+    }
+    // 2. This rank's part and what lies within the halo layers and the checks' reach of it.
+    double maxH = 0.0;
+    for (auto const& b : c.bodies)
+        maxH = std::max(maxH, b.hFactor * b.spacing);
+    double const reach = std::max(4.0 * maxH, neighbourCheckReach(c)) * (1.0 + 1e-9);
+    auto near = buildCaseParticles(
+        c, limit, [&](Point3 const& p, GlobalId) { return tree.distanceTo(rank, p, c.dim) <= reach; }, size);
+    auto const& pb = near.particles;
+    out.mostHeld = std::max(out.mostHeld, long(pb.size()));
+    std::vector<char> owned(pb.size());
+    for (std::size_t i = 0; i < pb.size(); ++i)
+        owned[i] = tree.partOf(pb.X[i], pb.gid[i]) == rank;
+    checkParticleNeighbours(c, pb, owned, ranks);
+    out.particles = pb.build<Kokkos::HostSpace>(true, box);
+    out.cuts = tree;
+    out.part.resize(pb.size());
+    for (std::size_t k = 0; k < pb.size(); ++k)
+        out.part[k] = tree.partOf({out.particles.X(k, 0), out.particles.X(k, 1), out.particles.X(k, 2)},
+                                  out.particles.gid(k));
+    return out;
+}
+} // namespace tlsph
