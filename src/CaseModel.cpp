@@ -1061,7 +1061,7 @@ void fillBody(CaseBody const& b, int dim, unsigned seed, std::function<void(Poin
     if (b.shape == "mesh")
         return forEachMeshPoint(*b.mesh, dx, b.jitter, seed, [&](Point3 const& p) { visit(p, 0.0, 0); });
     // Cylinder / sphere: a lattice over the bounding box, cut to the shape.
-    Point3 lo{0, 0, 0}, hi{0, 0, 0};
+    Point3 lo = b.center, hi = b.center;
     int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;
     for (int d = 0; d < dim; ++d)
     {

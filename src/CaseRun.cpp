@@ -910,6 +910,19 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 
     say(log, fmt::format("{}: {} bod{}, {} particles, {}D; output in {}\n", c.file, c.bodies.size(),
                          c.bodies.size() == 1 ? "y" : "ies", n, c.dim, dir));
+#ifdef TLSPH_HAVE_MPI
+    if (ranks.many())
+    {
+        long const owned = std::as_const(solver).particles().numOwned;
+        long const halo = std::as_const(solver).particles().numGhost;
+        // What each rank built: a share of the particles for the cuts, then its part and a 4 h layer.
+        long const held = long(ranks.max(double(near.mostHeld))), most = long(ranks.max(double(owned)));
+        long const fewest = -long(ranks.max(-double(owned))), widest = long(ranks.max(double(halo)));
+        say(log, fmt::format("{} ranks: {} to {} particles each, halo and mirror particles at most {}; no rank "
+                             "built more than {} of the {} particles\n",
+                             ranks.size(), fewest, most, widest, held, n));
+    }
+#endif
 
     // Under mpirun a rank's stdout is a terminal of Open MPI's even when mpirun's own is a file: the
     // line-per-tenth form there.

@@ -3,8 +3,9 @@
 // (the many-rank solver: tlsph/RankParticles.hpp). The total Lagrangian pairs never change, so a
 // particle never migrates for the internal forces: the partition and its halo are made once.
 //
-// Two partitions, both balanced by a weight per particle (its reference pairs: the work of its
-// row, so that bodies of different spacing balance too):
+// Two partitions, both balanced by a weight per particle (the work of its row: its reference
+// pairs, or before any list exists its body's pairs per particle, so that bodies of different
+// spacing balance too):
 // - MortonRanges: contiguous ranges of the particle order, which is a Morton (Z-order) curve over
 //   all bodies (tlsph/ParticleBuilder.hpp); a range is a union of octree cells;
 // - CoordinateBisection: recursive coordinate bisection (Berger & Bokhari, IEEE Trans. Comput.
