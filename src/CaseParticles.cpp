@@ -12,7 +12,8 @@ double partitionWeight(DynamicsCase const& c, int body)
     return std::round(estimateBodySize(c.bodies[std::size_t(body)], c.dim).pairsPerParticle);
 }
 
-BisectionTree caseBisection(DynamicsCase const& c, ParticleBuilder const& pb, int parts, PointReductions const& reduce)
+BisectionTree caseBisection(DynamicsCase const& c, ParticleBuilder const& pb, int parts,
+                            PointReductions const& reduce)
 {
     std::vector<double> perBody(c.bodies.size()), weight(pb.size());
     for (std::size_t b = 0; b < c.bodies.size(); ++b)
@@ -22,7 +23,8 @@ BisectionTree caseBisection(DynamicsCase const& c, ParticleBuilder const& pb, in
     return bisectionTree(pb.X, pb.gid, weight, parts, c.dim, reduce);
 }
 
-RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& limit, RunRanks const& ranks)
+RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& limit,
+                                    RunRanks const& ranks)
 {
     int const size = ranks.size(), rank = ranks.rank();
     RankCaseParticles out;
@@ -59,7 +61,8 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
         maxH = std::max(maxH, b.hFactor * b.spacing);
     double const reach = std::max(4.0 * maxH, neighbourCheckReach(c)) * (1.0 + 1e-9);
     auto near = buildCaseParticles(
-        c, limit, [&](Point3 const& p, GlobalId) { return tree.distanceTo(rank, p, c.dim) <= reach; }, size);
+        c, limit,
+        [&](Point3 const& p, GlobalId) { return tree.distanceTo(rank, p, c.dim) <= reach; }, size);
     auto const& pb = near.particles;
     out.mostHeld = std::max(out.mostHeld, long(pb.size()));
     std::vector<char> owned(pb.size());
@@ -70,8 +73,9 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
     out.cuts = tree;
     out.part.resize(pb.size());
     for (std::size_t k = 0; k < pb.size(); ++k)
-        out.part[k] = tree.partOf({out.particles.X(k, 0), out.particles.X(k, 1), out.particles.X(k, 2)},
-                                  out.particles.gid(k));
+        out.part[k] =
+            tree.partOf({out.particles.X(k, 0), out.particles.X(k, 1), out.particles.X(k, 2)},
+                        out.particles.gid(k));
     return out;
 }
 } // namespace tlsph

@@ -47,5 +47,6 @@ struct RankCaseParticles
 };
 
 // Collective over the ranks; a case error is thrown on every rank (the same message).
-RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& limit, RunRanks const& ranks);
+RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& limit,
+                                    RunRanks const& ranks);
 } // namespace tlsph

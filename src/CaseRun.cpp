@@ -459,10 +459,11 @@ class RunTimeSeries
   public:
     RunTimeSeries(RunRanks const& ranks, std::string const& path, std::string const& header, bool resume,
                   long step, double initialEnergy, double maxError)
-        : initialEnergy_(initialEnergy), maxError_(maxError), lastStep_(step)
+        : ranks_(ranks), initialEnergy_(initialEnergy), maxError_(maxError), lastStep_(step)
     {
-        if (ranks.root())
+        ranks.onRootAgreed([&] {
             file_.emplace(resume ? TimeSeriesFile::resume(path, header, step) : TimeSeriesFile::create(path, header));
+        });
     }
     // The row of the solver's step; returns its energy error.
     double write(CaseSolver const& solver, ProbeReader const& probes)
@@ -481,21 +482,20 @@ class RunTimeSeries
             row += fmt::format(",{:.12g}", m.angular[d]);
         for (double v : probes.read(solver))
             row += fmt::format(",{:.12g}", v);
-        if (file_)
-            file_->append(row);
+        ranks_.onRootAgreed([&] { file_->append(row); });
         lastStep_ = solver.stepCount();
         return err;
     }
     void flush()
     {
-        if (file_)
-            file_->flush();
+        ranks_.onRootAgreed([&] { file_->flush(); });
     }
     double initialEnergy() const { return initialEnergy_; }
     double maxError() const { return maxError_; }
     long lastStep() const { return lastStep_; }
 
   private:
+    RunRanks const& ranks_;
     std::optional<TimeSeriesFile> file_; // rank 0's
     double initialEnergy_, maxError_;
     long lastStep_;
@@ -560,8 +560,7 @@ class RunCheckpoints
         ck.physics = physics_;
         last_ = path(solver.stepCount());
         writeCheckpoint(last_, ck, ranks_);
-        if (ranks_.root())
-            pruneCheckpoints(dir_, keep_);
+        ranks_.onRootAgreed([&] { pruneCheckpoints(dir_, keep_); });
     }
     bool wrote(long step) const { return last_ == path(step); }
     std::string const& last() const { return last_; }
@@ -838,26 +837,28 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 
     // Rank 0 makes, prepares and keeps the folder (the other ranks' guards hold no folder).
     NewFolderGuard folderGuard(ranks.root() ? dir : std::string());
-    if (ranks.root() && continueInPlace)
-    {
-        // Checkpoints after the restart step belong to the abandoned continuation: the rerun
-        // writes them again (and the rotation must not keep them instead of the new ones).
-        for (auto const& e : fs::directory_iterator(dir))
+    ranks.onRootAgreed([&] {
+        if (continueInPlace)
         {
-            std::string const name = e.path().filename().string();
-            if (name.rfind("checkpoint_", 0) == 0 && writtenByTlsph(name) &&
-                name > checkpointName(solver.stepCount()))
+            // Checkpoints after the restart step belong to the abandoned continuation: the rerun
+            // writes them again (and the rotation must not keep them instead of the new ones).
+            for (auto const& e : fs::directory_iterator(dir))
             {
-                fs::remove(e.path());
-                say(log, "restart: removed " + e.path().string() + " (after the restart step)\n");
+                std::string const name = e.path().filename().string();
+                if (name.rfind("checkpoint_", 0) == 0 && writtenByTlsph(name) &&
+                    name > checkpointName(solver.stepCount()))
+                {
+                    fs::remove(e.path());
+                    say(log, "restart: removed " + e.path().string() + " (after the restart step)\n");
+                }
             }
         }
-    }
-    else if (ranks.root())
-        for (auto const& f : prepareOutputDirectory(dir, options.overwrite))
-            say(log, fmt::format("note: '{}' in the output folder was not written by tlsph and "
-                                 "stays\n",
-                                 f));
+        else
+            for (auto const& f : prepareOutputDirectory(dir, options.overwrite))
+                say(log, fmt::format("note: '{}' in the output folder was not written by tlsph and "
+                                     "stays\n",
+                                     f));
+    });
 
     RunFrames frames(ranks, dir, c.output.fields, continueInPlace, solver.stepCount(), std::size_t(n));
     RunTimeSeries series(ranks, (fs::path(dir) / timeseriesFile).string(), csvHeader(c), continueInPlace,
@@ -865,8 +866,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     RunCheckpoints checkpoints(ranks, dir, c.checkpoint.keep, fs::absolute(c.file).string(), physics);
 
     // Probe metadata for the plots.
-    if (ranks.root())
-    {
+    ranks.onRootAgreed([&] {
         nlohmann::json pj = nlohmann::json::array();
         for (std::size_t k = 0; k < c.probes.size(); ++k)
         {
@@ -893,7 +893,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
             pj.push_back(j);
         }
         writeFileAtomically((fs::path(dir) / "probes.json").string(), pj.dump(2) + "\n");
-    }
+    });
 
     auto index = [](double t, double interval)
     { return interval > 0.0 ? long(std::floor(t / interval)) : 0L; };

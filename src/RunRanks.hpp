@@ -16,6 +16,7 @@
 #endif
 
 #include <cstdint>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -61,6 +62,26 @@ class RunRanks
     std::string firstError(std::string const& mine) const;
     // The same, first by `order` (ties: the lower rank); a rank without an error passes "".
     std::string firstError(std::string const& mine, long order) const;
+
+    // Runs f on rank 0 only (the small files); what it throws is thrown on every rank, as a
+    // std::runtime_error with its message, so that no rank waits in a collective call for rank 0.
+    template <class F>
+    void onRootAgreed(F&& f) const
+    {
+        std::string error;
+        if (root())
+            try
+            {
+                f();
+            }
+            catch (std::exception const& e)
+            {
+                error = *e.what() ? e.what() : "an error on rank 0";
+            }
+        error = firstError(error);
+        if (!error.empty())
+            throw std::runtime_error(error);
+    }
 
     // This rank's rows of a file of `total` rows: whole units of fileUnitRows, dealt out in rank
     // order.

@@ -47,7 +47,8 @@ std::string twoBodies(double diskX, double diskY)
            "  - {name: base, type: fixed, region: {min: [0.0, -0.004], max: [0.012, -0.0035]}}\n"
            "probes:\n"
            "  - {name: centre, quantity: velocity_y, at: [0.00301, 0.0021]}\n"
-           "  - {name: under, quantity: stress_yy, region: {min: [0.0, -0.001], max: [0.006, 0.0]}}\n"
+           "  - {name: under, quantity: stress_yy, region: {min: [0.0, -0.001], max: [0.006, "
+           "0.0]}}\n"
            "time: {end_time: 1.0e-6}\n";
 }
 
@@ -56,7 +57,8 @@ tlsph::DynamicsCase writeAndParse(std::string const& name, std::string const& te
     char path[256] = {};
     if (worldRank() == 0)
     {
-        auto const p = fs::temp_directory_path() / ("tlsph_mpi_case_" + std::to_string(::getpid())) / (name + ".yaml");
+        auto const p = fs::temp_directory_path() /
+                       ("tlsph_mpi_case_" + std::to_string(::getpid())) / (name + ".yaml");
         fs::create_directories(p.parent_path());
         std::ofstream(p) << text;
         std::snprintf(path, sizeof path, "%s", p.string().c_str());
@@ -65,10 +67,14 @@ tlsph::DynamicsCase writeAndParse(std::string const& name, std::string const& te
     return tlsph::parseDynamicsCase(tlsph::CaseNode::load(path));
 }
 
-bool sameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool sameBits(double a, double b)
+{
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
 
 // The global ids of local rows.
-std::vector<long> gids(tlsph::ParticleSet<Host> const& p, std::vector<tlsph::LocalIndex> const& rows)
+std::vector<long> gids(tlsph::ParticleSet<Host> const& p,
+                       std::vector<tlsph::LocalIndex> const& rows)
 {
     std::vector<long> out;
     for (auto k : rows)
@@ -96,7 +102,8 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
     {
         auto const &a = near.cuts.nodes[k], &b = serial.nodes[k];
         EXPECT_EQ(a.axis, b.axis) << "node " << k;
-        EXPECT_TRUE(sameBits(a.value, b.value)) << "node " << k << ": " << a.value << " vs " << b.value;
+        EXPECT_TRUE(sameBits(a.value, b.value))
+            << "node " << k << ": " << a.value << " vs " << b.value;
         EXPECT_EQ(a.gidBound, b.gidBound) << "node " << k;
         EXPECT_EQ(a.firstPart, b.firstPart);
         EXPECT_EQ(a.parts, b.parts);
@@ -109,11 +116,13 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
 
     // The rows: those rankParticles makes from all particles with the same parts.
     auto const settings = tlsph::solverSettings(c);
-    auto const mine = tlsph::rankParticles<Host>(near.particles, near.part, settings, MPI_COMM_WORLD);
+    auto const mine =
+        tlsph::rankParticles<Host>(near.particles, near.part, settings, MPI_COMM_WORLD);
     auto const everyone = all.build<Host>();
     std::vector<int> parts(std::size_t(everyone.numOwned));
     for (int i = 0; i < everyone.numOwned; ++i)
-        parts[std::size_t(i)] = serial.partOf({everyone.X(i, 0), everyone.X(i, 1), everyone.X(i, 2)}, everyone.gid(i));
+        parts[std::size_t(i)] =
+            serial.partOf({everyone.X(i, 0), everyone.X(i, 1), everyone.X(i, 2)}, everyone.gid(i));
     auto const ref = tlsph::rankParticles<Host>(everyone, parts, settings, MPI_COMM_WORLD);
     ASSERT_EQ(mine.layout.numOwned, ref.layout.numOwned);
     ASSERT_EQ(mine.layout.numRows, ref.layout.numRows);
@@ -122,7 +131,8 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
     long differ = 0;
     for (int k = 0; k < ref.particles.numTotal(); ++k)
     {
-        differ += mine.particles.gid(k) != ref.particles.gid(k) || mine.particles.body(k) != ref.particles.body(k) ||
+        differ += mine.particles.gid(k) != ref.particles.gid(k) ||
+                  mine.particles.body(k) != ref.particles.body(k) ||
                   !sameBits(mine.particles.mass(k), ref.particles.mass(k)) ||
                   mine.particles.constraint(k) != ref.particles.constraint(k);
         for (int d = 0; d < 3; ++d)
@@ -133,8 +143,10 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
     ASSERT_EQ(mine.layout.neighbourRanks, ref.layout.neighbourRanks);
     for (std::size_t q = 0; q < ref.layout.neighbourRanks.size(); ++q)
     {
-        EXPECT_EQ(gids(mine.particles, mine.layout.send[q]), gids(ref.particles, ref.layout.send[q]));
-        EXPECT_EQ(gids(mine.particles, mine.layout.receive[q]), gids(ref.particles, ref.layout.receive[q]));
+        EXPECT_EQ(gids(mine.particles, mine.layout.send[q]),
+                  gids(ref.particles, ref.layout.send[q]));
+        EXPECT_EQ(gids(mine.particles, mine.layout.receive[q]),
+                  gids(ref.particles, ref.layout.receive[q]));
     }
 
     // The probes: the nearest particle of a point, and a region's count, searched over all.
@@ -155,9 +167,11 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
     EXPECT_EQ(near.probes[0].firstBody, 1);
     EXPECT_EQ(near.probes[1].count, inRegion);
     if (worldRank() == 0)
-        std::printf("[mpi case particles] %d ranks: %ld particles, rank 0 built at most %ld at once, owns %ld "
+        std::printf("[mpi case particles] %d ranks: %ld particles, rank 0 built at most %ld at "
+                    "once, owns %ld "
                     "with a halo of %d\n",
-                    worldSize(), total, near.mostHeld, long(mine.layout.numOwned), int(mine.halo.particles));
+                    worldSize(), total, near.mostHeld, long(mine.layout.numOwned),
+                    int(mine.halo.particles));
 }
 
 TEST(MpiCaseParticles, AnOverlapOneRankFindsIsRefusedOnEveryRankAsOnOne)

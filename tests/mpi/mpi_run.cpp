@@ -261,6 +261,33 @@ TEST(MpiRun, ABadCaseFileGivesTheSameLocatedErrorOnEveryRank)
     EXPECT_FALSE(fs::exists(root + "/out")) << "nothing written";
 }
 
+// What only rank 0 does (the output folder, the time series, the rotation of checkpoints) and
+// fails there stops every rank with rank 0's message, instead of leaving the others waiting in
+// the next collective call: here the folder holds a directory where the time series goes.
+TEST(MpiRun, AFileOnlyRankZeroWritesFailsOnEveryRank)
+{
+    auto const root = sharedFolder("rank0_file");
+    auto const file = writeCase(root, tlsph::test::anvilCase("time: {end_time: 2.0e-7}\n"));
+    std::string const out = root + "/out";
+    if (worldRank() == 0)
+        fs::create_directories(out + "/timeseries.csv/kept");
+    MPI_Barrier(MPI_COMM_WORLD);
+    std::string what;
+    try
+    {
+        tlsph::test::runQuietly(file, out, "", -1, true, false);
+    }
+    catch (std::exception const& e)
+    {
+        what = e.what();
+    }
+    EXPECT_NE(what.find("timeseries.csv"), std::string::npos) << "rank " << worldRank() << ": " << what;
+    long length = long(what.size()), longest = 0, shortest = 0;
+    MPI_Allreduce(&length, &longest, 1, MPI_LONG, MPI_MAX, MPI_COMM_WORLD);
+    MPI_Allreduce(&length, &shortest, 1, MPI_LONG, MPI_MIN, MPI_COMM_WORLD);
+    EXPECT_EQ(longest, shortest) << "one message on every rank";
+}
+
 // A copper cylinder with hourglass control on a steel anvil, Coulomb friction 0.3, struck
 // obliquely so that it slides (tests/host_restart.cpp's anvil): contact across the ranks' cuts
 // through the contact halo (tlsph/ContactHalo.hpp). The many-rank checkpoints are those of one
