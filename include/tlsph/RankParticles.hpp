@@ -38,6 +38,40 @@ struct RankParticles
     std::vector<int> part;   // the rank of every particle given
 };
 
+namespace Impl
+{
+// The reference list of owned particles (no ghosts) with their mirror particles, as the solver
+// makes it, on the host: rows for every particle, and the source of each mirror particle.
+struct ReferenceRows
+{
+    NeighborList<Kokkos::HostSpace> list;
+    std::vector<int> ghostSource;
+};
+inline ReferenceRows referenceRows(ParticleSet<Kokkos::HostSpace> const& owned, SolverSettings const& settings,
+                                   double maxH)
+{
+    using Host = Kokkos::HostSpace;
+    MirrorGhosts<Host> ghosts;
+    auto const planes = mirrorPlanes(settings);
+    ParticleSet<Host> withMirrors = planes.empty() ? owned : addMirrorGhosts(owned, planes, 2.0 * maxH, ghosts);
+    LocalIndex const total = withMirrors.numTotal();
+    Kokkos::View<double*, Host> radius("tlsph::referenceRows::radius", total);
+    for (LocalIndex i = 0; i < total; ++i)
+        radius(i) = 2.0 * withMirrors.h(i);
+    SearchOptions so;
+    so.dim = settings.dim;
+    so.includeSelf = true;
+    so.filter = BodyFilter::SameBody;
+    ReferenceRows out;
+    out.list = hostCopy(buildNeighborList(Kokkos::DefaultHostExecutionSpace(), withMirrors.X, radius,
+                                          withMirrors.body, owned.numOwned, total, so));
+    out.ghostSource.resize(std::size_t(ghosts.numGhost));
+    for (int k = 0; k < ghosts.numGhost; ++k)
+        out.ghostSource[std::size_t(k)] = ghosts.source(k);
+    return out;
+}
+} // namespace Impl
+
 // `near`: this rank's particles and every particle within 4 h (two kernel supports, h the largest
 // smoothing length) of them, owned (no ghosts), in the order of the problem's Morton curve
 // (tlsph/ParticleBuilder.hpp; every rank then agrees on the order of what it exchanges);
@@ -46,8 +80,6 @@ template <class MemorySpace>
 RankParticles<MemorySpace> rankParticles(ParticleSet<Kokkos::HostSpace> const& near, std::vector<int> const& part,
                                          SolverSettings const& settings, MPI_Comm comm)
 {
-    using Host = Kokkos::HostSpace;
-    using HostExec = Kokkos::DefaultHostExecutionSpace;
     int rank = 0;
     MPI_Comm_rank(comm, &rank);
     if (near.numGhost != 0)
@@ -61,25 +93,11 @@ RankParticles<MemorySpace> rankParticles(ParticleSet<Kokkos::HostSpace> const& n
     for (LocalIndex i = 0; i < n; ++i)
         maxH = near.h(i) > maxH ? near.h(i) : maxH;
     MPI_Allreduce(MPI_IN_PLACE, &maxH, 1, MPI_DOUBLE, MPI_MAX, comm); // the mirror layer of one rank
-    MirrorGhosts<Host> ghosts;
-    auto const planes = mirrorPlanes(settings);
-    ParticleSet<Host> withMirrors = planes.empty() ? near : addMirrorGhosts(near, planes, 2.0 * maxH, ghosts);
-    LocalIndex const total = withMirrors.numTotal();
-    Kokkos::View<double*, Host> radius("tlsph::rankParticles::radius", total);
-    for (LocalIndex i = 0; i < total; ++i)
-        radius(i) = 2.0 * withMirrors.h(i);
-    SearchOptions so;
-    so.dim = settings.dim;
-    so.includeSelf = true;
-    so.filter = BodyFilter::SameBody;
-    auto const list = hostCopy(buildNeighborList(HostExec(), withMirrors.X, radius, withMirrors.body, n, total, so));
-    std::vector<int> ghostSource(std::size_t(ghosts.numGhost));
-    for (int k = 0; k < ghosts.numGhost; ++k)
-        ghostSource[std::size_t(k)] = ghosts.source(k);
+    auto const reference = Impl::referenceRows(near, settings, maxH);
 
     RankParticles<MemorySpace> out;
     out.part = part;
-    out.layout = rankLayout(part, rank, list, ghostSource, 2);
+    out.layout = rankLayout(part, rank, reference.list, reference.ghostSource, 2);
     auto const& layout = out.layout;
 
     // This rank's particles: [owned | halo], every field copied from its row in `near`.
@@ -122,7 +140,6 @@ RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all
                                                PartitionMethod method = PartitionMethod::CoordinateBisection)
 {
     using Host = Kokkos::HostSpace;
-    using HostExec = Kokkos::DefaultHostExecutionSpace;
     int size = 1;
     MPI_Comm_size(comm, &size);
     if (all.numGhost != 0)
@@ -136,18 +153,7 @@ RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all
     double maxH = 0.0;
     for (LocalIndex i = 0; i < n; ++i)
         maxH = global.h(i) > maxH ? global.h(i) : maxH;
-    MirrorGhosts<Host> ghosts;
-    auto const planes = mirrorPlanes(settings);
-    ParticleSet<Host> withMirrors = planes.empty() ? global : addMirrorGhosts(global, planes, 2.0 * maxH, ghosts);
-    Kokkos::View<double*, Host> radius("tlsph::distributeParticles::radius", withMirrors.numTotal());
-    for (LocalIndex i = 0; i < withMirrors.numTotal(); ++i)
-        radius(i) = 2.0 * withMirrors.h(i);
-    SearchOptions so;
-    so.dim = settings.dim;
-    so.includeSelf = true;
-    so.filter = BodyFilter::SameBody;
-    auto const list =
-        hostCopy(buildNeighborList(HostExec(), withMirrors.X, radius, withMirrors.body, n, withMirrors.numTotal(), so));
+    auto const list = Impl::referenceRows(global, settings, maxH).list;
     auto const rows = list.rows();
     std::vector<std::array<double, 3>> X(static_cast<std::size_t>(n));
     std::vector<double> weight(static_cast<std::size_t>(n));

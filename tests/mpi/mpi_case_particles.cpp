@@ -93,7 +93,9 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
     long const total = long(all.size());
     EXPECT_EQ(long(near.total), total);
     if (worldSize() > 1)
+    {
         EXPECT_LT(near.mostHeld, total) << "rank " << worldRank() << " held every particle";
+    }
 
     // The cuts, from each rank's share with sums over the ranks: those of all particles here.
     auto const serial = tlsph::caseBisection(c, all, worldSize());
