@@ -1,6 +1,8 @@
 // A case's particles on one rank of a many-rank run (CaseParticles.hpp).
 #include "CaseParticles.hpp"
 
+#include <tlsph/ReferenceRows.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -55,14 +57,38 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
             box[1][d] = extent[d];
         }
     }
-    // 2. This rank's part and what lies within the halo layers and the checks' reach of it.
+    // 2. The particles near this rank's first box: the pairs of its own rows, the weights of the
+    // cut a run makes (the work of each row; the first cut only estimated them by body).
     double maxH = 0.0;
     for (auto const& b : c.bodies)
         maxH = std::max(maxH, b.hFactor * b.spacing);
     double const reach = std::max(4.0 * maxH, neighbourCheckReach(c)) * (1.0 + 1e-9);
+    auto const settings = solverSettings(c);
+    {
+        auto first = buildCaseParticles(
+            c, limit, [&](Point3 const& p, GlobalId) { return tree.distanceTo(rank, p, c.dim) <= reach; }, size);
+        out.mostHeld = std::max(out.mostHeld, long(first.particles.size()));
+        auto const set = first.particles.build<Kokkos::HostSpace>(false);
+        first = CaseParticles{ParticleBuilder(c.dim), 0, {}};
+        auto const reference = referenceRows(set, settings, maxH);
+        auto const rows = reference.list.rows(); // views of reference.list
+        std::vector<Point3> X;
+        std::vector<GlobalId> gid;
+        std::vector<double> pairs;
+        for (LocalIndex k = 0; k < set.numOwned; ++k)
+        {
+            Point3 const p{set.X(k, 0), set.X(k, 1), set.X(k, 2)};
+            if (tree.partOf(p, set.gid(k)) != rank)
+                continue;
+            X.push_back(p);
+            gid.push_back(set.gid(k));
+            pairs.push_back(double(rows.count(k)));
+        }
+        tree = bisectionTree(X, gid, pairs, size, c.dim, reduce);
+    }
+    // 3. This rank's part and what lies within the halo layers and the checks' reach of it.
     auto near = buildCaseParticles(
-        c, limit,
-        [&](Point3 const& p, GlobalId) { return tree.distanceTo(rank, p, c.dim) <= reach; }, size);
+        c, limit, [&](Point3 const& p, GlobalId) { return tree.distanceTo(rank, p, c.dim) <= reach; }, size);
     auto const& pb = near.particles;
     out.mostHeld = std::max(out.mostHeld, long(pb.size()));
     std::vector<char> owned(pb.size());

@@ -1115,12 +1115,14 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         if (long(ranks) > n)
             throw std::invalid_argument(fmt::format("{}: --ranks {} is more ranks than the case's {} particles",
                                                     c.file, ranks, n));
-        // The bisection a run makes (CaseParticles.hpp), and Morton ranges by the rows' pairs.
-        auto const gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), std::as_const(solver).particles().gid);
-        auto const tree = caseBisection(c, pb, ranks);
+        // The bisection a run makes (CaseParticles.hpp: by the pairs of each row, ties by global
+        // id), and Morton ranges.
+        auto const gidView = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), std::as_const(solver).particles().gid);
+        std::vector<GlobalId> gid(gidView.data(), gidView.data() + n);
+        auto const tree = bisectionTree(position, gid, weight, ranks, c.dim);
         std::vector<int> bisection(static_cast<std::size_t>(n));
         for (long i = 0; i < n; ++i)
-            bisection[std::size_t(i)] = tree.partOf(position[std::size_t(i)], gid(i));
+            bisection[std::size_t(i)] = tree.partOf(position[std::size_t(i)], gid[std::size_t(i)]);
         for (auto const method : {PartitionMethod::MortonRanges, PartitionMethod::CoordinateBisection})
         {
             auto const part = method == PartitionMethod::CoordinateBisection

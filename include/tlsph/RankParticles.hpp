@@ -16,6 +16,7 @@
 #include <tlsph/MirrorGhosts.hpp>
 #include <tlsph/NeighborList.hpp>
 #include <tlsph/ParticleSet.hpp>
+#include <tlsph/ReferenceRows.hpp>
 #include <tlsph/Solver.hpp>
 #include <tlsph/SolverRanks.hpp>
 
@@ -38,40 +39,6 @@ struct RankParticles
     std::vector<int> part;   // the rank of every particle given
 };
 
-namespace Impl
-{
-// The reference list of owned particles (no ghosts) with their mirror particles, as the solver
-// makes it, on the host: rows for every particle, and the source of each mirror particle.
-struct ReferenceRows
-{
-    NeighborList<Kokkos::HostSpace> list;
-    std::vector<int> ghostSource;
-};
-inline ReferenceRows referenceRows(ParticleSet<Kokkos::HostSpace> const& owned, SolverSettings const& settings,
-                                   double maxH)
-{
-    using Host = Kokkos::HostSpace;
-    MirrorGhosts<Host> ghosts;
-    auto const planes = mirrorPlanes(settings);
-    ParticleSet<Host> withMirrors = planes.empty() ? owned : addMirrorGhosts(owned, planes, 2.0 * maxH, ghosts);
-    LocalIndex const total = withMirrors.numTotal();
-    Kokkos::View<double*, Host> radius("tlsph::referenceRows::radius", total);
-    for (LocalIndex i = 0; i < total; ++i)
-        radius(i) = 2.0 * withMirrors.h(i);
-    SearchOptions so;
-    so.dim = settings.dim;
-    so.includeSelf = true;
-    so.filter = BodyFilter::SameBody;
-    ReferenceRows out;
-    out.list = hostCopy(buildNeighborList(Kokkos::DefaultHostExecutionSpace(), withMirrors.X, radius,
-                                          withMirrors.body, owned.numOwned, total, so));
-    out.ghostSource.resize(std::size_t(ghosts.numGhost));
-    for (int k = 0; k < ghosts.numGhost; ++k)
-        out.ghostSource[std::size_t(k)] = ghosts.source(k);
-    return out;
-}
-} // namespace Impl
-
 // `near`: this rank's particles and every particle within 4 h (two kernel supports, h the largest
 // smoothing length) of them, owned (no ghosts), in the order of the problem's Morton curve
 // (tlsph/ParticleBuilder.hpp; every rank then agrees on the order of what it exchanges);
@@ -93,7 +60,7 @@ RankParticles<MemorySpace> rankParticles(ParticleSet<Kokkos::HostSpace> const& n
     for (LocalIndex i = 0; i < n; ++i)
         maxH = near.h(i) > maxH ? near.h(i) : maxH;
     MPI_Allreduce(MPI_IN_PLACE, &maxH, 1, MPI_DOUBLE, MPI_MAX, comm); // the mirror layer of one rank
-    auto const reference = Impl::referenceRows(near, settings, maxH);
+    auto const reference = referenceRows(near, settings, maxH);
 
     RankParticles<MemorySpace> out;
     out.part = part;
@@ -153,7 +120,7 @@ RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all
     double maxH = 0.0;
     for (LocalIndex i = 0; i < n; ++i)
         maxH = global.h(i) > maxH ? global.h(i) : maxH;
-    auto const list = Impl::referenceRows(global, settings, maxH).list;
+    auto const list = referenceRows(global, settings, maxH).list;
     auto const rows = list.rows();
     std::vector<std::array<double, 3>> X(static_cast<std::size_t>(n));
     std::vector<double> weight(static_cast<std::size_t>(n));

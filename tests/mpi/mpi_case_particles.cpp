@@ -11,10 +11,12 @@
 #include "MpiWorld.hpp"
 
 #include <tlsph/RankParticles.hpp>
+#include <tlsph/ReferenceRows.hpp>
 
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -97,8 +99,22 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
         EXPECT_LT(near.mostHeld, total) << "rank " << worldRank() << " held every particle";
     }
 
-    // The cuts, from each rank's share with sums over the ranks: those of all particles here.
-    auto const serial = tlsph::caseBisection(c, all, worldSize());
+    // The cuts, from each rank's particles with sums over the ranks: those of all particles here,
+    // by the pairs of their reference rows.
+    auto const settings = tlsph::solverSettings(c);
+    auto const everyone = all.build<Host>();
+    std::vector<std::array<double, 3>> position;
+    std::vector<tlsph::GlobalId> id;
+    std::vector<double> pairs;
+    auto const reference = tlsph::referenceRows(everyone, settings, *std::max_element(all.h.begin(), all.h.end()));
+    auto const rows = reference.list.rows();
+    for (int i = 0; i < everyone.numOwned; ++i)
+    {
+        position.push_back({everyone.X(i, 0), everyone.X(i, 1), everyone.X(i, 2)});
+        id.push_back(everyone.gid(i));
+        pairs.push_back(double(rows.count(i)));
+    }
+    auto const serial = tlsph::bisectionTree(position, id, pairs, worldSize(), c.dim);
     ASSERT_EQ(near.cuts.nodes.size(), serial.nodes.size());
     for (std::size_t k = 0; k < serial.nodes.size(); ++k)
     {
@@ -117,10 +133,7 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
     EXPECT_EQ(ranks.sum(owned), total);
 
     // The rows: those rankParticles makes from all particles with the same parts.
-    auto const settings = tlsph::solverSettings(c);
-    auto const mine =
-        tlsph::rankParticles<Host>(near.particles, near.part, settings, MPI_COMM_WORLD);
-    auto const everyone = all.build<Host>();
+    auto const mine = tlsph::rankParticles<Host>(near.particles, near.part, settings, MPI_COMM_WORLD);
     std::vector<int> parts(std::size_t(everyone.numOwned));
     for (int i = 0; i < everyone.numOwned; ++i)
         parts[std::size_t(i)] =
