@@ -21,6 +21,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <string>
 
 namespace
@@ -84,12 +85,15 @@ std::vector<long> gids(tlsph::ParticleSet<Host> const& p,
     return out;
 }
 
-TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
+// What the ranks built of case c, checked against every particle of it built here (the cuts,
+// the ownership, each rank's rows and exchange lists).
+// (A void function: gtest's ASSERT returns from it.)
+void expectTheRowsOfAllParticles(tlsph::DynamicsCase const& c, tlsph::RankCaseParticles& near,
+                                 long& halo)
 {
-    auto const c = writeAndParse("two_bodies", twoBodies(0.003, 0.0022));
     tlsph::RunRanks const ranks;
     ASSERT_EQ(ranks.size(), worldSize());
-    auto const near = tlsph::rankCaseParticles(c, tlsph::memoryLimit(), ranks);
+    near = tlsph::rankCaseParticles(c, tlsph::memoryLimit(), ranks);
     // The reference: every particle, on every process.
     auto const all = tlsph::buildParticles(c);
     long const total = long(all.size());
@@ -106,7 +110,8 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
     std::vector<std::array<double, 3>> position;
     std::vector<tlsph::GlobalId> id;
     std::vector<double> pairs;
-    auto const reference = tlsph::referenceRows(everyone, settings, *std::max_element(all.h.begin(), all.h.end()));
+    auto const reference =
+        tlsph::referenceRows(everyone, settings, *std::max_element(all.h.begin(), all.h.end()));
     auto const rows = reference.list.rows();
     for (int i = 0; i < everyone.numOwned; ++i)
     {
@@ -133,7 +138,8 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
     EXPECT_EQ(ranks.sum(owned), total);
 
     // The rows: those rankParticles makes from all particles with the same parts.
-    auto const mine = tlsph::rankParticles<Host>(near.particles, near.part, settings, MPI_COMM_WORLD);
+    auto const mine =
+        tlsph::rankParticles<Host>(near.particles, near.part, settings, MPI_COMM_WORLD);
     std::vector<int> parts(std::size_t(everyone.numOwned));
     for (int i = 0; i < everyone.numOwned; ++i)
         parts[std::size_t(i)] =
@@ -163,6 +169,17 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
         EXPECT_EQ(gids(mine.particles, mine.layout.receive[q]),
                   gids(ref.particles, ref.layout.receive[q]));
     }
+    halo = long(mine.halo.particles);
+}
+
+TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
+{
+    auto const c = writeAndParse("two_bodies", twoBodies(0.003, 0.0022));
+    long halo = 0;
+    tlsph::RankCaseParticles near;
+    expectTheRowsOfAllParticles(c, near, halo);
+    auto const all = tlsph::buildParticles(c);
+    long const total = long(all.size());
 
     // The probes: the nearest particle of a point, and a region's count, searched over all.
     ASSERT_EQ(near.probes.size(), 2u);
@@ -185,8 +202,44 @@ TEST(MpiCaseParticles, NoRankHoldsEveryParticleAndEachHoldsWhatItsRowsReach)
         std::printf("[mpi case particles] %d ranks: %ld particles, rank 0 built at most %ld at "
                     "once, owns %ld "
                     "with a halo of %d\n",
-                    worldSize(), total, near.mostHeld, long(mine.layout.numOwned),
-                    int(mine.halo.particles));
+                    worldSize(), total, near.mostHeld,
+                    long(std::count(near.part.begin(), near.part.end(), 0)), int(halo));
+}
+
+// A jittered particle file (a volume column) against a mirror plane: its rows are read through by
+// every rank, which keeps its own.
+TEST(MpiCaseParticles, AParticleFileIsReadIntoTheSameRows)
+{
+    char path[256] = {};
+    if (worldRank() == 0)
+    {
+        auto const csv = fs::temp_directory_path() /
+                         ("tlsph_mpi_case_" + std::to_string(::getpid())) / "cloud.csv";
+        fs::create_directories(csv.parent_path());
+        std::ofstream out(csv);
+        out << "x,y,volume\n";
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> jitter(-1e-4, 1e-4);
+        for (int j = 0; j < 12; ++j)
+            for (int i = 0; i < 30; ++i)
+                out << (i + 0.5) * 1e-3 + jitter(rng) << "," << (j + 0.5) * 1e-3 + jitter(rng)
+                    << ",1.0e-6\n";
+        std::snprintf(path, sizeof path, "%s", csv.string().c_str());
+    }
+    MPI_Bcast(path, sizeof path, MPI_CHAR, 0, MPI_COMM_WORLD);
+    auto const c =
+        writeAndParse("cloud", std::string("problem: dynamics\ndimension: 2\nbodies:\n"
+                                           "  - {name: cloud, shape: file, file: ") +
+                                   path +
+                                   ", spacing: 0.001, material: steel_elastic}\n"
+                                   "boundary_conditions:\n"
+                                   "  - {type: symmetry_plane, normal: x, position: 0.0}\n"
+                                   "time: {end_time: 1.0e-6}\n");
+    long halo = 0;
+    tlsph::RankCaseParticles near;
+    expectTheRowsOfAllParticles(c, near, halo);
+    EXPECT_EQ(long(near.total), 360L);
+    EXPECT_GT(halo, 0);
 }
 
 TEST(MpiCaseParticles, AnOverlapOneRankFindsIsRefusedOnEveryRankAsOnOne)
