@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <limits>
 #include <map>
 #include <sstream>
 #include <unordered_map>
@@ -1088,7 +1087,7 @@ void fillBody(CaseBody const& b, int dim, unsigned seed, std::function<void(Poin
 // The first of the errors the ranks found, by `order` (a global id or a line), on every rank.
 void agreeOrThrow(RunRanks const& ranks, std::string const& mine, long order)
 {
-    std::string const first = ranks.firstError(mine, mine.empty() ? std::numeric_limits<long>::max() : order);
+    std::string const first = ranks.firstError(mine, order);
     if (!first.empty())
         throw CaseError(first);
 }
@@ -1396,11 +1395,16 @@ double neighbourCheckReach(DynamicsCase const& c)
     return reach;
 }
 
-ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit)
+CaseParticles buildWholeCase(DynamicsCase const& c, MemoryLimit const& limit)
 {
     auto built = buildCaseParticles(c, limit);
     checkParticleNeighbours(c, built.particles, std::vector<char>(built.particles.size(), 1), RunRanks(true));
-    return std::move(built.particles);
+    return built;
+}
+
+ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit)
+{
+    return std::move(buildWholeCase(c, limit).particles);
 }
 
 SolverSettings solverSettings(DynamicsCase const& c)

@@ -183,7 +183,8 @@ void checkParticleNeighbours(DynamicsCase const& c, ParticleBuilder const& pb, s
 double neighbourCheckReach(DynamicsCase const& c);
 
 // Every particle of the case, checked (buildCaseParticles and checkParticleNeighbours on one
-// process).
+// process), with the probes' particles; buildParticles: its particles.
+CaseParticles buildWholeCase(DynamicsCase const& c, MemoryLimit const& limit = memoryLimit());
 ParticleBuilder buildParticles(DynamicsCase const& c, MemoryLimit const& limit = memoryLimit());
 
 SolverSettings solverSettings(DynamicsCase const& c);

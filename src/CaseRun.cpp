@@ -766,10 +766,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         near = rankCaseParticles(c, memoryLimit(options.maxMemory), ranks);
     else
 #endif
-    {
-        whole = buildCaseParticles(c, memoryLimit(options.maxMemory));
-        checkParticleNeighbours(c, whole.particles, std::vector<char>(whole.particles.size(), 1), ranks);
-    }
+        whole = buildWholeCase(c, memoryLimit(options.maxMemory));
 #ifdef TLSPH_HAVE_MPI
     std::vector<ProbeSelection> const& probeSelections = ranks.many() ? near.probes : whole.probes;
 #else
@@ -1118,16 +1115,10 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         // The bisection a run makes (CaseParticles.hpp: by the pairs of each row, ties by global
         // id), and Morton ranges.
         auto const gidView = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), std::as_const(solver).particles().gid);
-        std::vector<GlobalId> gid(gidView.data(), gidView.data() + n);
-        auto const tree = bisectionTree(position, gid, weight, ranks, c.dim);
-        std::vector<int> bisection(static_cast<std::size_t>(n));
-        for (long i = 0; i < n; ++i)
-            bisection[std::size_t(i)] = tree.partOf(position[std::size_t(i)], gid[std::size_t(i)]);
+        std::vector<GlobalId> const gid(gidView.data(), gidView.data() + n);
         for (auto const method : {PartitionMethod::MortonRanges, PartitionMethod::CoordinateBisection})
         {
-            auto const part = method == PartitionMethod::CoordinateBisection
-                                  ? bisection
-                                  : partitionParticles(position, weight, ranks, c.dim, method);
+            auto const part = partitionParticles(position, weight, ranks, c.dim, method, gid);
             auto halos = partHalos(part, ranks, list, ghostSource);
             for (int r = 0; r < ranks; ++r) // what a run holds: the halo's second layer too
             {

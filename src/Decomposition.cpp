@@ -153,66 +153,52 @@ BisectionTree bisectionTree(std::vector<std::array<double, 3>> const& X, std::ve
             hi[g] = orderedKey(box[g * 7 + std::size_t(axis[g])]);
         }
         auto key = [&](std::size_t i, std::size_t g) { return orderedKey(X[i][std::size_t(axis[g])]); };
-        // The plane: the smallest coordinate c with the weight at or below c reaching the target.
+        // Every group's smallest bound in [lo, hi] at which the weight of the points `atOrBelow`
+        // it reaches the target: a bisection of the bound, all groups in one sum per halving.
         std::vector<double> below(G);
-        auto converged = [&](auto const& l, auto const& h) {
-            for (std::size_t g = 0; g < G; ++g)
-                if (l[g] < h[g])
-                    return false;
-            return true;
-        };
-        while (!converged(lo, hi))
+        auto search = [&](auto& lo, auto& hi, auto const& atOrBelow)
         {
-            std::vector<std::uint64_t> mid(G);
-            for (std::size_t g = 0; g < G; ++g)
-                mid[g] = lo[g] + (hi[g] - lo[g]) / 2;
-            std::fill(below.begin(), below.end(), 0.0);
-            for (std::size_t i = 0; i < n; ++i)
+            auto open = [&]
             {
-                int const g = groupOf(i);
-                if (g >= 0 && key(i, std::size_t(g)) <= mid[std::size_t(g)])
-                    below[std::size_t(g)] += weight[i];
-            }
-            sum(below);
-            for (std::size_t g = 0; g < G; ++g)
-                if (lo[g] < hi[g])
+                for (std::size_t g = 0; g < G; ++g)
+                    if (lo[g] < hi[g])
+                        return true;
+                return false;
+            };
+            auto mid = lo;
+            while (open())
+            {
+                for (std::size_t g = 0; g < G; ++g)
+                    mid[g] = lo[g] + (hi[g] - lo[g]) / 2;
+                std::fill(below.begin(), below.end(), 0.0);
+                for (std::size_t i = 0; i < n; ++i)
                 {
-                    if (below[g] >= target[g])
-                        hi[g] = mid[g];
-                    else
-                        lo[g] = mid[g] + 1;
+                    int const g = groupOf(i);
+                    if (g >= 0 && atOrBelow(i, std::size_t(g), mid[std::size_t(g)]))
+                        below[std::size_t(g)] += weight[i];
                 }
-        }
+                sum(below);
+                for (std::size_t g = 0; g < G; ++g)
+                    if (lo[g] < hi[g])
+                    {
+                        if (below[g] >= target[g])
+                            hi[g] = mid[g];
+                        else
+                            lo[g] = mid[g] + 1;
+                    }
+            }
+        };
+        // The plane: the smallest coordinate c with the weight at or below c reaching the target.
+        search(lo, hi, [&](std::size_t i, std::size_t g, std::uint64_t c) { return key(i, g) <= c; });
         std::vector<std::uint64_t> const plane = lo;
         // In the plane: the smallest id with the weight at or below (plane, id) reaching the target.
         std::vector<GlobalId> glo(G, 0), ghi(G);
         for (std::size_t g = 0; g < G; ++g)
             ghi[g] = GlobalId(box[g * 7 + 6]);
-        while (!converged(glo, ghi))
-        {
-            std::vector<GlobalId> mid(G);
-            for (std::size_t g = 0; g < G; ++g)
-                mid[g] = glo[g] + (ghi[g] - glo[g]) / 2;
-            std::fill(below.begin(), below.end(), 0.0);
-            for (std::size_t i = 0; i < n; ++i)
-            {
-                int const g = groupOf(i);
-                if (g < 0)
-                    continue;
-                std::uint64_t const k = key(i, std::size_t(g));
-                if (k < plane[std::size_t(g)] || (k == plane[std::size_t(g)] && gid[i] <= mid[std::size_t(g)]))
-                    below[std::size_t(g)] += weight[i];
-            }
-            sum(below);
-            for (std::size_t g = 0; g < G; ++g)
-                if (glo[g] < ghi[g])
-                {
-                    if (below[g] >= target[g])
-                        ghi[g] = mid[g];
-                    else
-                        glo[g] = mid[g] + 1;
-                }
-        }
+        search(glo, ghi, [&](std::size_t i, std::size_t g, GlobalId id) {
+            std::uint64_t const k = key(i, g);
+            return k < plane[g] || (k == plane[g] && gid[i] <= id);
+        });
         // The cut before or after that particle, whichever is nearer the target (before on a tie).
         std::vector<double> sides(G * 4, 0.0); // weight before, weight up to it, count before, count up to it
         for (std::size_t i = 0; i < n; ++i)
@@ -230,7 +216,6 @@ BisectionTree bisectionTree(std::vector<std::array<double, 3>> const& X, std::ve
         }
         sum(sides);
         std::vector<int> next;
-        std::vector<int> firstChild(G);
         for (std::size_t g = 0; g < G; ++g)
         {
             int const id = active[g];
@@ -252,15 +237,15 @@ BisectionTree bisectionTree(std::vector<std::array<double, 3>> const& X, std::ve
             nd.axis = axis[g];
             nd.value = fromOrderedKey(plane[g]);
             nd.gidBound = before ? glo[g] : glo[g] + 1;
-            firstChild[g] = int(tree.nodes.size());
-            nd.left = firstChild[g];
-            nd.right = firstChild[g] + 1;
+            nd.left = int(tree.nodes.size());
+            nd.right = nd.left + 1;
+            int const left = nd.left; // nd does not survive the push_back
             tree.nodes.push_back({first, leftParts});
             tree.nodes.push_back({first + leftParts, all - leftParts});
             if (leftParts > 1)
-                next.push_back(firstChild[g]);
+                next.push_back(left);
             if (all - leftParts > 1)
-                next.push_back(firstChild[g] + 1);
+                next.push_back(left + 1);
         }
         for (std::size_t i = 0; i < n; ++i)
         {
@@ -277,7 +262,7 @@ BisectionTree bisectionTree(std::vector<std::array<double, 3>> const& X, std::ve
 }
 
 std::vector<int> partitionParticles(std::vector<std::array<double, 3>> const& X, std::vector<double> const& weight,
-                                    int parts, int dim, PartitionMethod method)
+                                    int parts, int dim, PartitionMethod method, std::vector<GlobalId> const& gid)
 {
     std::size_t const n = X.size();
     if (parts < 1)
@@ -305,11 +290,18 @@ std::vector<int> partitionParticles(std::vector<std::array<double, 3>> const& X,
         }
         return out;
     }
-    std::vector<GlobalId> gid(n);
-    std::iota(gid.begin(), gid.end(), GlobalId(0));
-    auto const tree = bisectionTree(X, gid, weight, parts, dim);
+    std::vector<GlobalId> id = gid;
+    if (id.empty())
+    {
+        id.resize(n);
+        std::iota(id.begin(), id.end(), GlobalId(0));
+    }
+    if (id.size() != n)
+        throw std::invalid_argument("tlsph::partitionParticles: " + std::to_string(id.size()) + " global ids for " +
+                                    std::to_string(n) + " particles");
+    auto const tree = bisectionTree(X, id, weight, parts, dim);
     for (std::size_t i = 0; i < n; ++i)
-        out[i] = tree.partOf(X[i], gid[i]);
+        out[i] = tree.partOf(X[i], id[i]);
     return out;
 }
 

@@ -92,21 +92,7 @@ long RunRanks::fromRoot(long v) const
 
 std::string RunRanks::firstError(std::string const& mine) const
 {
-#ifdef TLSPH_HAVE_MPI
-    if (!many())
-        return mine;
-    int first = mine.empty() ? size_ : rank_;
-    MPI_Allreduce(MPI_IN_PLACE, &first, 1, MPI_INT, MPI_MIN, comm_);
-    if (first == size_)
-        return "";
-    long length = long(mine.size());
-    MPI_Bcast(&length, 1, MPI_LONG, first, comm_);
-    std::string out = rank_ == first ? mine : std::string(std::size_t(length), ' ');
-    MPI_Bcast(out.data(), int(length), MPI_CHAR, first, comm_);
-    return out;
-#else
-    return mine;
-#endif
+    return firstError(mine, rank_); // the lowest rank with an error
 }
 
 std::string RunRanks::firstError(std::string const& mine, long order) const

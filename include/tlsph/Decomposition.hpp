@@ -35,10 +35,12 @@ enum class PartitionMethod
 char const* partitionMethodName(PartitionMethod m);
 
 // The part (0 .. parts - 1) of every particle: weight-balanced, deterministic. The first `dim`
-// coordinates of X are cut. Throws std::invalid_argument for parts < 1 or more parts than
-// particles.
+// coordinates of X are cut; the bisection splits a lattice plane by global id (`gid`; without
+// it, the index in X), as a run does (bisectionTree). Throws std::invalid_argument for parts < 1
+// or more parts than particles.
 std::vector<int> partitionParticles(std::vector<std::array<double, 3>> const& X, std::vector<double> const& weight,
-                                    int parts, int dim, PartitionMethod method);
+                                    int parts, int dim, PartitionMethod method,
+                                    std::vector<GlobalId> const& gid = {});
 
 // A recursive coordinate bisection as the cuts that make it. Every rank holds all the cuts (a few
 // per rank), so the part of a point follows from its reference position and global id alone,

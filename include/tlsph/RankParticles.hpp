@@ -13,8 +13,6 @@
 // perf harness).
 #ifdef TLSPH_HAVE_MPI
 #include <tlsph/Decomposition.hpp>
-#include <tlsph/MirrorGhosts.hpp>
-#include <tlsph/NeighborList.hpp>
 #include <tlsph/ParticleSet.hpp>
 #include <tlsph/ReferenceRows.hpp>
 #include <tlsph/Solver.hpp>
@@ -100,7 +98,7 @@ RankParticles<MemorySpace> rankParticles(ParticleSet<Kokkos::HostSpace> const& n
 }
 
 // The same from every particle of the problem, `all` (owned, no ghosts, in the order the case
-// builds them), partitioned here by their reference pairs.
+// builds them), partitioned here by their reference pairs as a run's second cut is.
 template <class MemorySpace, class AllMemory>
 RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all, SolverSettings const& settings,
                                                MPI_Comm comm,
@@ -124,14 +122,17 @@ RankParticles<MemorySpace> distributeParticles(ParticleSet<AllMemory> const& all
     auto const rows = list.rows();
     std::vector<std::array<double, 3>> X(static_cast<std::size_t>(n));
     std::vector<double> weight(static_cast<std::size_t>(n));
+    std::vector<GlobalId> gid(static_cast<std::size_t>(n));
     for (LocalIndex i = 0; i < n; ++i)
     {
         for (int c = 0; c < 3; ++c)
             X[std::size_t(i)][std::size_t(c)] = global.X(i, c);
         weight[std::size_t(i)] = rows.count(i);
+        gid[std::size_t(i)] = global.gid(i);
     }
-    return rankParticles<MemorySpace>(global, partitionParticles(X, weight, size, settings.dim, method), settings,
-                                      comm);
+    // The cut a run makes (src/CaseParticles.cpp): by each row's pairs, a plane split by global id.
+    return rankParticles<MemorySpace>(global, partitionParticles(X, weight, size, settings.dim, method, gid),
+                                      settings, comm);
 }
 } // namespace tlsph
 #endif // TLSPH_HAVE_MPI
