@@ -264,11 +264,11 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
 
     double const mem = solver.allocatedBytes(); // every view the solver holds
     // Streaming traffic model per step (perf/README.md, "A model of the step on a GPU"): per pair
-    // the index twice (8 B), and with stored gradients g in kinematics and g, g_JI in the force
-    // (72 B; + 8 B hourglass weight); per particle ~1.37 kB of its own fields read and written over
-    // the three kernels. Gathered neighbour fields are assumed cached.
+    // the index twice (8 B), and with stored kernels the slope s_IJ in kinematics and force (16 B;
+    // + 8 B hourglass weight); per particle ~1.37 kB of its own fields read and written over the
+    // three kernels. Gathered neighbour fields are assumed cached.
     bool const stored = solver.settings().pairGradient == tlsph::PairGradientSource::Stored;
-    double const perPair = 8.0 + (stored ? 72.0 + (peer ? 8.0 : 0.0) : 0.0);
+    double const perPair = 8.0 + (stored ? 16.0 + (peer ? 8.0 : 0.0) : 0.0);
     double const trafficGB = (perPair * pairs + 1370.0 * n) * steps / 1e9;
     fmt::print("#   breakdown [s]: neighbours(build, once) {:.4f}, kick-drift {:.4f}, kinematics-stress {:.4f}, "
                "force-kick {:.4f}\n",

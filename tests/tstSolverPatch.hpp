@@ -284,47 +284,66 @@ std::pair<double, double> largestDifference(std::vector<double> const& a, std::v
     return {diff, scale};
 }
 
-TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedGradientsGiveTheSameMotion)
+TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedKernelsGiveTheSameMotion)
 {
-    // The two sources of g_IJ evaluate the same formula in another order (the recomputed one
-    // factors the row's correction out of the pair sums): a 2D and a 3D run with hourglass
-    // control and a mirror plane ends with the same velocities to round-off growth, far below
-    // the motion. (The difference form goes unstable in this free block within 30 steps with
-    // either source; AffineDeformationGivesExactFEverywhere checks it with both.)
+    // The stored source keeps per pair the kernel slope (and value) that the recomputed one
+    // evaluates in the loop, with the same arithmetic (tlsph/PairGradient.hpp), and both apply
+    // the rows' factors: a 2D and a 3D run with hourglass control and a mirror plane ends with the
+    // same motion and stress to round-off. (Not always to the bit: the two kernels are separate
+    // instantiations, and with FMA contraction the compiler may fuse a*b + c*d either way; the
+    // mixed correction's G = H A - hw c does differ in the last bits in one of them.) Method B (no
+    // Shepard term), and the Shepard and mixed corrections, whose Shepard term (W_IJ per pair)
+    // has a pass of its own in both loops; the variational form with each, and the difference
+    // form (eq. 68, which reads g_IJ per pair) over 20 steps (it goes unstable in this free block
+    // within 30).
     for (int dim : {2, 3})
-        for (MomentumForm form : {MomentumForm::Variational})
-        {
-            SCOPED_TRACE(std::to_string(dim) + "D, " + (form == MomentumForm::Variational ? "variational" : "difference"));
-            double const dx = 0.1;
-            std::vector<double> result[2];
-            for (int k = 0; k < 2; ++k)
+        for (Correction correction : {Correction::TotalLagrangian, Correction::Shepard, Correction::MixedEulerian})
+            for (MomentumForm form : {MomentumForm::Variational, MomentumForm::Difference})
             {
-                ParticleBuilder pb(dim);
-                std::array<double, 3> hi = {0.6, 0.5, dim == 3 ? 0.4 : 0.0};
-                pb.addBody(latticeBox(dim, {0, 0, 0}, hi, dx, 0.1, 7), 0, dx, 1000.0, 1.3);
-                for (std::size_t i = 0; i < pb.size(); ++i)
-                    pb.v[i] = {2.0 * std::sin(3.0 * pb.X[i][1]), -1.0 * pb.X[i][0], 0.0};
-                BodyModel body = tlsph::test::elasticBody(1000.0, 1e9, 0.3, dx);
-                body.momentum = form;
-                body.hourglass = 1.0;
-                SolverSettings s;
-                s.dim = dim;
-                s.symmetryPlanes = {{0, 0.0}};
-                s.pairGradient = sources[k];
-                Solver<MemSpace> solver(pb.build<MemSpace>(), {body}, s);
-                auto const status = solver.run(1.0, 100);
-                ASSERT_TRUE(status.ok()) << status.describe();
-                auto v = host(solver.particles().v);
-                for (int i = 0; i < solver.particles().numOwned; ++i)
-                    for (int c = 0; c < dim; ++c)
-                        result[k].push_back(v(i, c));
+                SCOPED_TRACE(std::to_string(dim) + "D, " + correctionName(correction) + ", " +
+                             (form == MomentumForm::Variational ? "variational" : "difference"));
+                double const dx = 0.1;
+                std::vector<double> result[2];
+                for (int k = 0; k < 2; ++k)
+                {
+                    ParticleBuilder pb(dim);
+                    std::array<double, 3> hi = {0.6, 0.5, dim == 3 ? 0.4 : 0.0};
+                    pb.addBody(latticeBox(dim, {0, 0, 0}, hi, dx, 0.1, 7), 0, dx, 1000.0, 1.3);
+                    for (std::size_t i = 0; i < pb.size(); ++i)
+                        pb.v[i] = {2.0 * std::sin(3.0 * pb.X[i][1]), -1.0 * pb.X[i][0], 0.0};
+                    BodyModel body = tlsph::test::elasticBody(1000.0, 1e9, 0.3, dx);
+                    body.momentum = form;
+                    body.correction = correction;
+                    body.hourglass = 1.0;
+                    SolverSettings s;
+                    s.dim = dim;
+                    s.symmetryPlanes = {{0, 0.0}};
+                    s.pairGradient = sources[k];
+                    Solver<MemSpace> solver(pb.build<MemSpace>(), {body}, s);
+                    auto const status = solver.run(1.0, form == MomentumForm::Variational ? 100 : 20);
+                    ASSERT_TRUE(status.ok()) << status.describe();
+                    auto v = host(solver.particles().v);
+                    auto sigma = host(solver.particles().sigma);
+                    for (int i = 0; i < solver.particles().numOwned; ++i)
+                        for (int c = 0; c < dim; ++c)
+                            result[k].insert(result[k].end(), {v(i, c), sigma(i, c, 0)});
+                }
+                // v and sigma_x. in one list: the scale is the stress's, velocities compared alone
+                std::vector<double> v[2], sig[2];
+                for (int k = 0; k < 2; ++k)
+                    for (std::size_t n = 0; n < result[k].size(); ++n)
+                        (n % 2 == 0 ? v : sig)[k].push_back(result[k][n]);
+                auto const [dv, vScale] = largestDifference(v[0], v[1]);
+                auto const [ds, sScale] = largestDifference(sig[0], sig[1]);
+                ASSERT_GT(vScale, 0.1) << "the block moves";
+                // Round-off growth over the run: measured up to 7e-13 of the scale (3D, mixed).
+                EXPECT_LE(dv, 1e-10 * vScale);
+                EXPECT_LE(ds, 1e-10 * sScale);
+                std::printf("[gradient source] %dD %s %s: stored vs recomputed |dv| %.1e of %.2f m/s, |dsigma| "
+                            "%.1e of %.2e Pa\n",
+                            dim, correctionName(correction).c_str(),
+                            form == MomentumForm::Variational ? "variational" : "difference", dv, vScale, ds, sScale);
             }
-            auto const [diff, scale] = largestDifference(result[0], result[1]);
-            ASSERT_GT(scale, 0.1);
-            EXPECT_LT(diff, 1e-9 * scale);
-            std::printf("[gradient source] %dD: stored vs recomputed after 100 steps: |dv| %.2e of %.2f m/s\n", dim,
-                        diff, scale);
-        }
 }
 
 // A plate (2D) or slab (3D) pulled apart by a velocity field while its pairs break (critical
@@ -353,16 +372,17 @@ Solver<MemSpace> breakingPlate(int dim, PairGradientSource source, CorrectionAft
     return Solver<MemSpace>(pb.build<MemSpace>(), {body}, s);
 }
 
-TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedGradientsAgreeWhilePairsBreak)
+TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedKernelsAgreeWhilePairsBreak)
 {
-    // Rows that lose pairs get new C, B and g (CorrectionAfterBreak::Recomputed); the stored
-    // source then refills g_JI only for the pairs whose reverse row (or, for a mirror particle,
-    // its source's row) was recomputed. A pair missed by that refill would keep a stale g_JI and
-    // the stored run would drift from the recomputed one, which forms g_JI from the rows each
-    // time. Pairs break here during the run (critical stretch), next to a mirror plane. With the
-    // reference correction kept (the default) no row changes, and the two sources agree as well.
+    // Rows that lose pairs get new C, B and factors A, c (CorrectionAfterBreak::Recomputed), and
+    // the variational force reads the neighbour's renewed Q_J = P_J A_J^T: nothing per pair is
+    // refilled, and the stored source keeps its slopes (the reference geometry). A row whose
+    // factors were left stale would make the two sources differ. Pairs break here during the run
+    // (critical stretch), next to a mirror plane; with the reference correction kept (the
+    // default) no row changes. Both give the same motion to round-off (Method B: here the same bits).
     for (auto const afterBreak : {CorrectionAfterBreak::Recomputed, CorrectionAfterBreak::Reference})
     {
+        SCOPED_TRACE(afterBreak == CorrectionAfterBreak::Recomputed ? "recomputed rows" : "reference rows");
         std::vector<double> result[2];
         long broken[2] = {0, 0};
         for (int k = 0; k < 2; ++k)
@@ -380,11 +400,7 @@ TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedGradientsAgreeWhilePairsBreak)
         EXPECT_EQ(broken[0], broken[1]);
         auto const [diff, scale] = largestDifference(result[0], result[1]);
         ASSERT_GT(scale, 0.1);
-        EXPECT_LT(diff, 1e-9 * scale);
-        std::printf("[gradient source] breaking pairs (%s rows): %ld broken; stored vs recomputed after 150 "
-                    "steps: |dv| %.2e of %.2f m/s\n",
-                    afterBreak == CorrectionAfterBreak::Recomputed ? "recomputed" : "reference", broken[0], diff,
-                    scale);
+        EXPECT_LE(diff, 1e-10 * scale);
     }
 }
 
@@ -393,7 +409,7 @@ TEST(TLSPH_SUITE(SolverPatch), SlicedAndCompressedRowsGiveTheSameBits)
     // The sliced layout of the reference list (tlsph/NeighborList.hpp: the GPU's default) visits
     // each row's pairs in the same order as the compressed rows (the CPU's): every sum, and so
     // every bit of the run, is the same. Pairs break during the run (critical stretch, rows
-    // recomputed: the refills of g_JI walk the rows too) next to a mirror plane, with hourglass
+    // recomputed: the refactored rows' Q, r) next to a mirror plane, with hourglass
     // control, in 2D and 3D, with both gradient sources, at slice widths 5 (slices that end in
     // padding and a short last slice) and 32. The last run restarts the width-1 run's state on a
     // sliced solver halfway: the saved broken pairs are in row order, so they restore on any layout.

@@ -1,15 +1,19 @@
 #pragma once
 // The corrected gradient of a reference pair, g_IJ and g_JI, as the total Lagrangian step's
-// neighbour loops read it. Two sources with one interface (tlsph/CorrectedGradient.hpp defines
-// g_IJ = B_I^T t_IJ, t_IJ the kernel gradient with the body's correction):
+// neighbour loops read it (tlsph/CorrectedGradient.hpp defines g_IJ = B_I^T t_IJ, t_IJ the kernel
+// gradient with the body's correction). Both sources apply it in factored form (below): a loop
+// sums with the raw kernel gradient gradW_IJ = s_IJ (X_J - X_I), s_IJ = W'(r_IJ) / r_IJ, and applies
+// the row's correction once. They differ in where s_IJ (and W_IJ) come from:
 //
-//   RecomputedGradient  g_IJ evaluated in the loop from the reference positions X_I, X_J and
-//                       per-row matrices (factored, below): the pair costs its 4-byte index and a
-//                       kernel evaluation (the default).
-//   StoredGradient      g_IJ and g_JI read from per-pair arrays filled once in double: 52 bytes
-//                       per pair (index, two vectors) and no kernel evaluation.
+//   RecomputedGradient  the kernel evaluated in the loop from X_I and X_J: a pair costs its
+//                       4-byte index and a kernel evaluation (a square root, a division).
+//   StoredKernel        s_IJ read from a per-pair array filled once with the same arithmetic
+//                       (8 bytes a pair; W_IJ too where a Shepard term needs it): no kernel
+//                       evaluation, and the same bits as the recomputed source.
 //
-// perf/README.md measures the two; tests/tstSolverPatch.hpp runs the patch tests with each.
+// The hourglass weight W_IJ / r_IJ^2 is recomputed or stored the same way (8 bytes a pair where
+// some body has hourglass control). perf/README.md measures the two (and the g_IJ, g_JI vectors
+// stored per pair before, 48 bytes a pair); tests/tstSolverPatch.hpp runs the patch tests with each.
 #include <tlsph/Correction.hpp>
 #include <tlsph/CorrectedGradient.hpp>
 #include <tlsph/SmoothingKernel.hpp>
@@ -26,7 +30,26 @@ enum class PairGradientSource
     Stored
 };
 
-// g_IJ from the reference configuration, per pair, in registers, in factored form. Every
+// The reference kernel of a row: what its pairs' W and gradW need.
+template <int Dim>
+struct KernelRow
+{
+    double X[Dim];
+    double h, invH, sigma;
+    KernelType kernel;
+
+    // W(r0) and the slope s = sigma W'(r0 / h) / (h r0), so that gradW_IJ = s (X_J - X_I); s = 0
+    // for coincident particles. The stored and the recomputed sources both call this.
+    KOKKOS_INLINE_FUNCTION void evaluate(double r0, double& w, double& s) const
+    {
+        double f, df;
+        SmoothingKernel{kernel, Dim, h}.shape(r0 * invH, f, df);
+        w = sigma * f;
+        s = r0 > 0.0 ? sigma * df * invH / r0 : 0.0;
+    }
+};
+
+// What both sources share: the rows' factored corrections and the pair's geometry. Every
 // correction's gradient is
 //   g_IJ = A_I^T gradW_IJ - W_IJ c_I,   A_I = B_I / S_I (S_I = 1 without Shepard normalisation),
 //                                      c_I = B_I^T grad S_I / S_I^2 (Shepard and Method A; else 0),
@@ -35,12 +58,12 @@ enum class PairGradientSource
 // The variational force needs g_JI = -A_J^T gradW_IJ - W_IJ c_J (a body's pairs share h), so
 // with the per-particle Q_J = P_J A_J^T and r_J = P_J c_J (after the stress update)
 //   P_J g_JI - P_I g_IJ = -(Q_I + Q_J) gradW_IJ + W_IJ (r_I - r_J).
-// A pair then costs its index and one kernel evaluation, with no per-pair 3x3 work.
+// A pair then costs its index and its kernel slope, with no per-pair 3x3 work, and no g_JI is
+// kept: a row whose correction changes (after a pair breaks) changes Q_J alone.
 template <int Dim, class MemorySpace>
-struct RecomputedGradient
+struct FactoredGradient
 {
     static constexpr int dim = Dim;
-    static constexpr bool factored = true;
     DenseVectors<double const> X;
     Kokkos::View<double const*, MemorySpace> h;
     Kokkos::View<int const*, MemorySpace> body;
@@ -48,14 +71,9 @@ struct RecomputedGradient
     // Per row, ghosts included (mirrors of their sources): A_I and c_I.
     DenseTensors<double const> A;
     DenseVectors<double const> c;
-    bool shepardTerm = false; // some body's c_I is not zero
+    bool shepardTerm = false;            // some body's c_I is not zero
 
-    struct Row
-    {
-        double X[Dim];
-        double h, invH, sigma;
-        KernelType kernel;
-    };
+    using Row = KernelRow<Dim>;
 
     KOKKOS_INLINE_FUNCTION Row row(int i) const
     {
@@ -69,48 +87,126 @@ struct RecomputedGradient
         return r;
     }
 
-    // The reference separation d = X_J - X_I, its length, the raw kernel value W(|d|) and its
+    // The reference separation d = X_J - X_I, the raw kernel value W(|d|) and |d|^2 (recomputed
+    // source only: its hourglass weight; kernelValue() gives W to both), and the kernel's
     // gradient with respect to X_J.
     struct Pair
     {
         double d[Dim];
-        double r0, w;
+        double w, r2;
         double gw[Dim];
     };
 
-    KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, int j, bool /*full*/ = true) const
+    KOKKOS_INLINE_FUNCTION void separation(Row const& r, int j, Pair& q) const
     {
-        Pair q;
-        double r2 = 0.0;
         for (int a = 0; a < Dim; ++a)
-        {
             q.d[a] = X(j, a) - r.X[a];
-            r2 += q.d[a] * q.d[a];
-        }
-        q.r0 = math::sqrt(r2);
-        double f, df;
-        SmoothingKernel{r.kernel, Dim, r.h}.shape(q.r0 * r.invH, f, df);
-        q.w = r.sigma * f;
-        double const s = q.r0 > 0.0 ? r.sigma * df * r.invH / q.r0 : 0.0;
-        for (int a = 0; a < Dim; ++a)
-            q.gw[a] = s * q.d[a];
-        return q;
     }
 
-    // W(|X_IJ|) / |X_IJ|^2, the hourglass term's weight of the pair.
-    KOKKOS_INLINE_FUNCTION double hourglassWeight(PairIndex, Pair const& q) const { return q.w / (q.r0 * q.r0); }
-
-    // g_IJ itself (the difference form of the momentum equation needs it per pair).
-    KOKKOS_INLINE_FUNCTION void gIJ(int i, Pair const& q, double g[Dim]) const
+    // g_IJ itself (the difference form of the momentum equation needs it per pair), with w = W_IJ
+    // where a Shepard term needs it.
+    KOKKOS_INLINE_FUNCTION void gIJ(int i, Pair const& q, double w, double g[Dim]) const
     {
         for (int b = 0; b < Dim; ++b)
         {
-            g[b] = -q.w * c(i, b);
+            g[b] = -w * c(i, b);
             for (int k = 0; k < Dim; ++k)
                 g[b] += A(i, k, b) * q.gw[k];
         }
     }
 };
+
+// The kernel evaluated per pair in the loop.
+template <int Dim, class MemorySpace>
+struct RecomputedGradient : FactoredGradient<Dim, MemorySpace>
+{
+    using Base = FactoredGradient<Dim, MemorySpace>;
+    using typename Base::Pair;
+    using typename Base::Row;
+
+    KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, PairIndex, int j) const
+    {
+        Pair q;
+        this->separation(r, j, q);
+        q.r2 = 0.0;
+        for (int a = 0; a < Dim; ++a)
+            q.r2 += q.d[a] * q.d[a];
+        double s;
+        r.evaluate(math::sqrt(q.r2), q.w, s);
+        for (int a = 0; a < Dim; ++a)
+            q.gw[a] = s * q.d[a];
+        return q;
+    }
+
+    // W(|X_IJ|) / |X_IJ|^2, the hourglass term's weight of the pair (as fillPairKernel stores it).
+    KOKKOS_INLINE_FUNCTION double hourglassWeight(PairIndex, Pair const& q) const
+    {
+        return q.r2 > 0.0 ? q.w / q.r2 : 0.0;
+    }
+
+    // W_IJ alone (the Shepard term's pass).
+    KOKKOS_INLINE_FUNCTION double kernelValue(Row const& r, PairIndex p, int j) const { return pair(r, p, j).w; }
+};
+
+// The kernel's slope (and value) read per pair, filled once by fillPairKernel.
+template <int Dim, class MemorySpace>
+struct StoredKernel : FactoredGradient<Dim, MemorySpace>
+{
+    using Base = FactoredGradient<Dim, MemorySpace>;
+    using typename Base::Pair;
+    using typename Base::Row;
+    DenseScalars<double const> slope; // s_IJ
+    DenseScalars<double const> value; // W_IJ (only with a Shepard term)
+    DenseScalars<double const> hgWeight; // W_IJ / |X_IJ|^2 (only with hourglass control)
+
+    KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, PairIndex p, int j) const
+    {
+        Pair q;
+        this->separation(r, j, q);
+        double const s = slope(p);
+        q.w = 0.0; // kernelValue(), where a Shepard term needs it
+        for (int a = 0; a < Dim; ++a)
+            q.gw[a] = s * q.d[a];
+        return q;
+    }
+
+    KOKKOS_INLINE_FUNCTION double hourglassWeight(PairIndex p, Pair const&) const { return hgWeight(p); }
+    KOKKOS_INLINE_FUNCTION double kernelValue(Row const&, PairIndex p, int) const { return value(p); }
+};
+
+// The stored source's per-pair slope s_IJ, the kernel value W_IJ (`value` not empty: a Shepard
+// term) and the hourglass weight W_IJ / |X_IJ|^2 (`hgWeight` not empty), of rows [0, rows):
+// the reference geometry never changes, so once. Broken pairs (index -1 - J) get theirs too.
+template <int Dim, class ExecSpace, class MemorySpace>
+void fillPairKernel(ExecSpace const& space, FactoredGradient<Dim, MemorySpace> const& grad, PairRows const& rows,
+                    Kokkos::View<LocalIndex const*, MemorySpace> const& indices, int rowCount,
+                    Kokkos::View<double*, MemorySpace> const& slope, Kokkos::View<double*, MemorySpace> const& value,
+                    Kokkos::View<double*, MemorySpace> const& hgWeight)
+{
+    bool const withSlope = slope.extent(0) > 0, withValue = value.extent(0) > 0, withWeight = hgWeight.extent(0) > 0;
+    Kokkos::parallel_for(
+        "tlsph::PairGradient::fillPairKernel", Kokkos::RangePolicy<ExecSpace>(space, 0, rowCount),
+        KOKKOS_LAMBDA(int i) {
+            auto const r = grad.row(i);
+            for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
+            {
+                int const k = indices(p);
+                typename FactoredGradient<Dim, MemorySpace>::Pair q;
+                grad.separation(r, k < 0 ? -1 - k : k, q);
+                double r2 = 0.0;
+                for (int a = 0; a < Dim; ++a)
+                    r2 += q.d[a] * q.d[a];
+                double w, s;
+                r.evaluate(math::sqrt(r2), w, s);
+                if (withSlope)
+                    slope(p) = s;
+                if (withValue)
+                    value(p) = w;
+                if (withWeight)
+                    hgWeight(p) = r2 > 0.0 ? w / r2 : 0.0;
+            }
+        });
+}
 
 // Q_I = P_I A_I^T and r_I = P_I c_I of particle i: what the factored variational force reads.
 template <class StressView, class AView, class CView, class QView, class RView>
@@ -160,71 +256,5 @@ void factorRowCorrections(Gradient const& grad, BodyView const& body, OptionsVie
             }
         });
 }
-
-// g_IJ and g_JI read from arrays filled once (per pair, in row I's order).
-template <int Dim, class MemorySpace>
-struct StoredGradient
-{
-    static constexpr int dim = Dim;
-    static constexpr bool factored = false;
-    static constexpr bool shepardTerm = false; // g is read whole: no separate Shepard term
-    DenseVectors<double const> X;
-    Kokkos::View<double const*, MemorySpace> h;
-    Kokkos::View<int const*, MemorySpace> body;
-    Kokkos::View<GradientOptions const*, MemorySpace> options;
-    DenseVectors<double const> g;        // g_IJ
-    DenseVectors<double const> gReverse; // g_JI
-    DenseScalars<double const> hgWeight; // W(|X_IJ|) / |X_IJ|^2 (hourglass control)
-
-    struct Row
-    {
-        double X[Dim];
-        double h, sigma;
-        KernelType kernel;
-    };
-    struct Pair
-    {
-        double d[Dim];
-        double r0, w;
-    };
-
-    KOKKOS_INLINE_FUNCTION Row row(int i) const
-    {
-        Row r;
-        r.kernel = options(body(i)).kernel;
-        r.h = h(i);
-        r.sigma = SmoothingKernel{r.kernel, Dim, r.h}.sigma();
-        for (int a = 0; a < Dim; ++a)
-            r.X[a] = X(i, a);
-        return r;
-    }
-
-    // Only the hourglass term needs the separation: `full` = false skips it. Its weight
-    // W(|X_IJ|) / |X_IJ|^2 is stored per pair too (when some body has hourglass control).
-    KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, int j, bool full = true) const
-    {
-        Pair q;
-        q.r0 = 0.0;
-        q.w = 0.0;
-        if (!full)
-            return q;
-        for (int a = 0; a < Dim; ++a)
-            q.d[a] = X(j, a) - r.X[a];
-        return q;
-    }
-
-    KOKKOS_INLINE_FUNCTION double hourglassWeight(PairIndex p, Pair const&) const { return hgWeight(p); }
-
-    KOKKOS_INLINE_FUNCTION void gIJ(Row const&, PairIndex p, Pair const&, double out[Dim]) const
-    {
-        for (int a = 0; a < Dim; ++a)
-            out[a] = g(p, a);
-    }
-    KOKKOS_INLINE_FUNCTION void gJI(Row const&, PairIndex p, int, Pair const&, double out[Dim]) const
-    {
-        for (int a = 0; a < Dim; ++a)
-            out[a] = gReverse(p, a);
-    }
-};
 
 } // namespace tlsph

@@ -57,9 +57,10 @@ struct SolverSettings
     bool axisymmetric = false;
     // Cuts whose crossing reference pairs are broken before the first step (2D; total Lagrangian).
     std::vector<PreCrack> preCracks;
-    // How the total Lagrangian loops get g_IJ (tlsph/PairGradient.hpp). Automatic: stored on
-    // the host (measured 1.1-1.6x faster per step on a CPU), recomputed on a GPU (2.2x less
-    // memory, and compute is cheaper than bandwidth there).
+    // How the total Lagrangian loops get the kernel of g_IJ (tlsph/PairGradient.hpp). Automatic:
+    // its slope stored per pair on the host (8 bytes a pair; measured 1.5x faster per step than
+    // recomputing it on a CPU), recomputed on a GPU (the index alone per pair: compute is cheaper
+    // than bandwidth there).
     PairGradientSource pairGradient = PairGradientSource::Automatic;
     // The reference list's layout (tlsph/NeighborList.hpp, PairRows): rows in slices of this
     // many (1: compressed rows). 0: automatic, 1 on the host (a thread walks a row; the CSR
@@ -229,19 +230,18 @@ class Solver
     // Breaks the pairs that cross the pre-cracks of the settings (and their mirror images across
     // the symmetry planes, for pairs with a mirror particle). Returns the pairs broken.
     long applyPreCracks();
-    // After pairs broke (rowLostPair_ marks the rows): new C, B (and the stored g) for the rows
-    // marked RowRecorrected, their mirror rows, the reverse gradients, and the pair damage of all.
+    // After pairs broke (rowLostPair_ marks the rows): new C, B, A, c (and Q, r) for the rows
+    // marked RowRecorrected, their mirror rows, and the pair damage of all.
     void updateRowsThatLostPairs();
     void updatePairDamage();
-    void fillReverseGradient(bool all); // all pairs, or those whose reverse row was recorrected
-    // Recomputes C, B (and the stored g) of the rows rowLostPair_ marks RowRecorrected (all rows
+    // Recomputes C, B (and an updated Lagrangian g) of the rows rowLostPair_ marks RowRecorrected (all rows
     // when `all`),
     // from x and volume, each row with its body's kernel and correction; then the mirror rows.
     void recomputeGradientRows(bool all, typename Particles::V::Vector const& x,
                                typename Particles::V::Scalar const& volume);
     void setup();
-    void findReversePairs(); // reverse_ and the stored g_JI; checks that the list is symmetric
-    void fillHourglassWeights();
+    void findReversePairs(); // reverse_ (for the pre-cracks); checks that the list is symmetric
+    void fillPairKernel();   // the stored source's slopes (and values), the hourglass weights
     void setupPairIntegrity(); // cohesive bodies: phi = 1 on intact pairs, 0 on broken ones
     // The step's kernels, by dimension and gradient source.
     void kickDrift(double dt, double t, double* maxMove2);
@@ -254,7 +254,9 @@ class Solver
     template <int Dim>
     RecomputedGradient<Dim, MemorySpace> recomputedGradient() const;
     template <int Dim>
-    StoredGradient<Dim, MemorySpace> storedGradient() const;
+    StoredKernel<Dim, MemorySpace> storedKernel() const;
+    template <class Gradient>
+    void setFactors(Gradient& g) const; // what both sources share (tlsph/PairGradient.hpp)
     template <class Function>
     void withKernels(Function&& f) const; // f(Gradient) for this problem's dimension and source
     Axisymmetry axisymmetry() const; // what the 2D kernels read of it (off unless axisymmetric)
@@ -278,10 +280,9 @@ class Solver
     Kokkos::View<BodyModel*, MemorySpace> bodies_;
     SolverSettings settings_;
     NeighborList<device_type> list_;
-    Kokkos::View<PairIndex*, MemorySpace> reverse_; // index of pair (J, I) for pair (I, J)
-    // For a pair (I, ghost J): reverse_ holds the pair (source of J, ghost of I) in the source's
-    // row, and this the reflection that maps its g onto g_JI (0 for owned J).
-    Kokkos::View<int*, MemorySpace> reverseReflection_;
+    // The index of pair (J, I) for pair (I, J), until the pre-cracks are cut; for a pair (I, ghost
+    // J), the pair (source of J, ghost of I) in the source's row.
+    Kokkos::View<PairIndex*, MemorySpace> reverse_;
     MirrorGhosts<MemorySpace> ghosts_;
     // Per owned row, what the last break did to it.
     enum RowChange : int
@@ -300,12 +301,11 @@ class Solver
     bool anyCohesive_ = false;
     Kokkos::View<double*, MemorySpace> pairIntegrity_, pairIntegrityChange_, fractureWork_;
     Kokkos::View<int*, MemorySpace> rowIntegrityChanged_;
-    // Stored gradient source: g_JI beside g_IJ, in row I's order: the variational force streams
-    // it instead of gathering it through reverse_ (measured: that gather was half the force time).
-    Kokkos::View<double* [3], MemorySpace> gReverse_;
-    Kokkos::View<double*, MemorySpace> hourglassWeight_; // stored source with hourglass: W / r0^2 per pair
+    // Stored source, per pair in row order: the kernel slope s_IJ and (with a Shepard term) W_IJ;
+    // with hourglass control (stored source only) W_IJ / |X_IJ|^2.
+    Kokkos::View<double*, MemorySpace> pairSlope_, pairValue_, hourglassWeight_;
     Kokkos::View<GradientOptions*, MemorySpace> gradientOptions_; // per body
-    // Recomputed gradient source, per row (ghosts included): A_I, c_I of the factored form, and
+    // Total Lagrangian rows (ghosts included): A_I, c_I of the factored form, and
     // Q_I = P_I A_I^T, r_I = P_I c_I of the last stress (tlsph/PairGradient.hpp).
     Kokkos::View<double* [3][3], MemorySpace> rowA_, stressQ_;
     Kokkos::View<double* [3], MemorySpace> rowC_, stressR_;

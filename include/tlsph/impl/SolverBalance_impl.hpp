@@ -13,7 +13,7 @@ double Solver<MemorySpace>::allocatedBytes() const
     auto b = [](auto const& v) { return double(v.span()) * sizeof(typename std::decay_t<decltype(v)>::value_type); };
     double total = 0.0;
     Particles::forEachField([&](char const*, auto const& v) { total += b(v); }, p_);
-    total += b(list_.offsets) + b(list_.indices) + b(list_.lengths) + b(reverse_) + b(reverseReflection_) + b(gReverse_) +
+    total += b(list_.offsets) + b(list_.indices) + b(list_.lengths) + b(reverse_) + b(pairSlope_) + b(pairValue_) +
              b(hourglassWeight_);
     total += b(grad_.g) + b(grad_.w) + b(grad_.shepard) + b(grad_.gradShepard) + b(grad_.B) + b(grad_.status);
     total += b(rowA_) + b(rowC_) + b(stressQ_) + b(stressR_) + b(gradientOptions_) + b(bodies_);

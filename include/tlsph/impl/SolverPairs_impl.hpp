@@ -7,6 +7,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace tlsph
@@ -30,18 +31,16 @@ void Solver<MemorySpace>::recomputeGradientRows(bool all, typename Particles::V:
 template <class MemorySpace>
 void Solver<MemorySpace>::findReversePairs()
 {
-    // Pair (J, I) of every pair (I, J): the variational force needs g_JI. A ghost J has no row:
-    // g_JI is the reflection of g of the pair (source of J, ghost of I with J's reflection).
-    // On many ranks the halo's first-layer rows get theirs too (pre-cracks break both
-    // directions), where the reverse row is here: their pairs into the second layer have none.
+    // Pair (J, I) of every pair (I, J), for the pre-cracks (they break both directions). A ghost J
+    // has no row: its reverse is the pair (source of J, ghost of I with J's reflection). On many
+    // ranks the halo's first-layer rows get theirs too, where the reverse row is here: their
+    // pairs into the second layer have none.
     int const n = p_.numOwned, rowCount = numRows_, first = ghosts_.numSources;
     auto rows = list_.rows();
     auto indices = list_.indices;
     reverse_ = Kokkos::View<PairIndex*, MemorySpace>(Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::reverse"),
                                                      list_.numPairs());
-    reverseReflection_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::reverseReflection", list_.numPairs());
     auto reverse = reverse_;
-    auto reverseRefl = reverseReflection_;
     auto ghostSource = ghosts_.source;
     auto ghostRefl = ghosts_.reflection;
     auto ghostOf = ghosts_.ghostOf;
@@ -67,7 +66,6 @@ void Solver<MemorySpace>::findReversePairs()
                             break;
                         }
                 reverse(p) = r;
-                reverseRefl(p) = m;
                 miss += r < 0 && (i < n || row < rowCount);
             }
         },
@@ -76,75 +74,44 @@ void Solver<MemorySpace>::findReversePairs()
         throw std::invalid_argument("tlsph::Solver: the reference neighbour list is not symmetric (" +
                                     std::to_string(missing) +
                                     " pairs): particles of one body must share one smoothing length");
-    fillReverseGradient(true);
 }
 
 template <class MemorySpace>
-void Solver<MemorySpace>::fillReverseGradient(bool all)
+void Solver<MemorySpace>::fillPairKernel()
 {
-    // g_JI of pair (I, J) is the g of row J's pair (J, I) (for a ghost J: of its source's row,
-    // reflected). After a failure only the pairs whose reverse row was recomputed change: the
-    // others keep their value (measured: refilling every pair each step was 21 % of the Taylor
-    // bar's run, whose Johnson-Cook damage makes every step a failure-model step).
-    if (anyUpdatedLagrangian_ || settings_.pairGradient != PairGradientSource::Stored)
+    // The reference geometry never changes: the stored source's kernel slopes (and values, for
+    // a Shepard term) and, with hourglass control, the weights W / |X_IJ|^2, once.
+    bool const stored = settings_.pairGradient == PairGradientSource::Stored;
+    bool const weights = stored && anyHourglass_;
+    if (!stored)
         return;
-    if (gReverse_.extent(0) != std::size_t(list_.numPairs()))
+    auto const make = [&](char const* label, bool need)
     {
-        gReverse_ = Kokkos::View<double* [3], MemorySpace>(
-            Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::gReverse"), list_.numPairs());
-        all = true;
+        return need ? Kokkos::View<double*, MemorySpace>(Kokkos::ViewAllocateWithoutInitializing(label), list_.numPairs())
+                    : Kokkos::View<double*, MemorySpace>();
+    };
+    pairSlope_ = make("tlsph::Solver::pairSlope", true);
+    pairValue_ = make("tlsph::Solver::pairValue", shepardTerm_);
+    hourglassWeight_ = make("tlsph::Solver::hourglassWeight", weights);
+    auto const fill = [&](auto dim)
+    {
+        FactoredGradient<decltype(dim)::value, MemorySpace> g;
+        setFactors(g);
+        tlsph::fillPairKernel(execution_space(), g, list_.rows(), Kokkos::View<LocalIndex const*, MemorySpace>(list_.indices),
+                       p_.numOwned, pairSlope_, pairValue_, hourglassWeight_);
+    };
+    switch (settings_.dim)
+    {
+    case 1:
+        fill(std::integral_constant<int, 1>());
+        break;
+    case 2:
+        fill(std::integral_constant<int, 2>());
+        break;
+    default:
+        fill(std::integral_constant<int, 3>());
+        break;
     }
-    int const n = p_.numOwned, first = ghosts_.numSources;
-    auto gr = gReverse_;
-    auto g = grad_.g;
-    auto reverse = reverse_;
-    auto refl = reverseReflection_;
-    auto rows = list_.rows();
-    auto indices = list_.indices;
-    auto rowLost = rowLostPair_;
-    auto ghostSource = ghosts_.source;
-    Kokkos::parallel_for(
-        "tlsph::Solver::fillReverseGradient", Kokkos::RangePolicy<execution_space>(execution_space(), 0, n),
-        KOKKOS_LAMBDA(int i) {
-            for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
-            {
-                int const j = Impl::pairNeighbour(indices(p));
-                if (!all && rowLost(j < first ? j : ghostSource(j - first)) != RowRecorrected)
-                    continue;
-                PairIndex const r = reverse(p);
-                for (int b = 0; b < 3; ++b)
-                    gr(p, b) = r >= 0 ? Impl::mirrorSign(refl(p), b) * g(r, b) : 0.0;
-            }
-        });
-}
-
-template <class MemorySpace>
-void Solver<MemorySpace>::fillHourglassWeights()
-{
-    // W(|X_IJ|) / |X_IJ|^2 of every reference pair (the reference geometry never changes).
-    hourglassWeight_ = Kokkos::View<double*, MemorySpace>(
-        Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::hourglassWeight"), list_.numPairs());
-    auto weight = hourglassWeight_;
-    auto rows = list_.rows();
-    auto indices = list_.indices;
-    auto X = p_.X;
-    auto h = p_.h;
-    auto body = p_.body;
-    auto options = gradientOptions_;
-    Kokkos::parallel_for(
-        "tlsph::Solver::hourglassWeights", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned),
-        KOKKOS_LAMBDA(int i) {
-            SmoothingKernel const kernel{options(body(i)).kernel, options(body(i)).dim, h(i)};
-            for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
-            {
-                int const j = Impl::pairNeighbour(indices(p));
-                double r2 = 0.0;
-                for (int a = 0; a < 3; ++a)
-                    r2 += (X(j, a) - X(i, a)) * (X(j, a) - X(i, a));
-                double const r0 = math::sqrt(r2);
-                weight(p) = r0 > 0.0 ? kernel.value(r0) / r2 : 0.0;
-            }
-        });
 }
 
 template <class MemorySpace>
@@ -449,7 +416,6 @@ void Solver<MemorySpace>::updateRowsThatLostPairs()
     // Rows marked RowRecorrected get new C_I, B_I (and g) from their remaining reference pairs;
     // the others return at once. Nothing is copied to the host.
     recomputeGradientRows(false, p_.X, p_.volume0);
-    fillReverseGradient(false);
     updatePairDamage();
     if (stressQ_.extent(0) > 0)
     {

@@ -188,7 +188,7 @@ void Solver<MemorySpace>::setup()
     shepardTerm_ = false;
     for (auto const& b : bodiesHost_)
         shepardTerm_ = shepardTerm_ || b.correction == Correction::Shepard || b.correction == Correction::MixedEulerian;
-    if (!anyUpdatedLagrangian_ && settings_.pairGradient == PairGradientSource::Recomputed)
+    if (!anyUpdatedLagrangian_)
     {
         rowA_ = Kokkos::View<double* [3][3], MemorySpace>("tlsph::Solver::rowA", nt);
         rowC_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Solver::rowC", nt);
@@ -201,8 +201,8 @@ void Solver<MemorySpace>::setup()
     }
     if (!anyUpdatedLagrangian_)
         findReversePairs();
-    if (!anyUpdatedLagrangian_ && anyHourglass_ && settings_.pairGradient == PairGradientSource::Stored)
-        fillHourglassWeights();
+    if (!anyUpdatedLagrangian_)
+        fillPairKernel();
 
     // Brittle fracture: pair failure criteria and pre-cracks (tlsph/PairFailure.hpp).
     anyPairFailure_ = false;
@@ -216,12 +216,7 @@ void Solver<MemorySpace>::setup()
         anyCohesive_ = anyCohesive_ || b.pairFailure.cohesive();
     applyPreCracks();
     setupPairIntegrity();
-    if (settings_.pairGradient == PairGradientSource::Recomputed)
-    {
-        // Only the stored gradients need the reverse pairs after the pre-cracks.
-        reverse_ = Kokkos::View<PairIndex*, MemorySpace>();
-        reverseReflection_ = Kokkos::View<int*, MemorySpace>();
-    }
+    reverse_ = Kokkos::View<PairIndex*, MemorySpace>(); // nothing needs the reverse pairs after the pre-cracks
 
     auto const [count, first] = countSingular(space, grad_, p_.numOwned); // each particle once over the ranks
     long const singular = ranks_.sum(long(count)); // every rank stops, or none
@@ -326,8 +321,9 @@ void Solver<MemorySpace>::rebuildUpdatedLagrangian()
             "tlsph::Solver::volume", Kokkos::RangePolicy<execution_space>(space, 0, n),
             KOKKOS_LAMBDA(int i) { volume(i) = mass(i) / rho(i); });
     }
-    // Per-pair g only where the loops read it: updated Lagrangian, or the stored TL source.
-    bool const perPair = current || settings_.pairGradient == PairGradientSource::Stored;
+    // Per-pair g only where the loops read it: updated Lagrangian (total Lagrangian loops apply
+    // the rows' factors, tlsph/PairGradient.hpp).
+    bool const perPair = current;
     grad_ = allocateCorrectedGradient<device_type>(bodiesHost_[0].correction, p_.numTotal(), list_.numPairs(),
                                                    perPair);
     grad_.w = Kokkos::View<double*, MemorySpace>(); // no loop reads the kernel value per pair
@@ -335,10 +331,9 @@ void Solver<MemorySpace>::rebuildUpdatedLagrangian()
 }
 
 template <class MemorySpace>
-template <int Dim>
-RecomputedGradient<Dim, MemorySpace> Solver<MemorySpace>::recomputedGradient() const
+template <class Gradient>
+void Solver<MemorySpace>::setFactors(Gradient& g) const
 {
-    RecomputedGradient<Dim, MemorySpace> g;
     g.X = p_.X;
     g.h = p_.h;
     g.body = p_.body;
@@ -346,20 +341,25 @@ RecomputedGradient<Dim, MemorySpace> Solver<MemorySpace>::recomputedGradient() c
     g.A = rowA_;
     g.c = rowC_;
     g.shepardTerm = shepardTerm_;
+}
+
+template <class MemorySpace>
+template <int Dim>
+RecomputedGradient<Dim, MemorySpace> Solver<MemorySpace>::recomputedGradient() const
+{
+    RecomputedGradient<Dim, MemorySpace> g;
+    setFactors(g);
     return g;
 }
 
 template <class MemorySpace>
 template <int Dim>
-StoredGradient<Dim, MemorySpace> Solver<MemorySpace>::storedGradient() const
+StoredKernel<Dim, MemorySpace> Solver<MemorySpace>::storedKernel() const
 {
-    StoredGradient<Dim, MemorySpace> g;
-    g.X = p_.X;
-    g.h = p_.h;
-    g.body = p_.body;
-    g.options = gradientOptions_;
-    g.g = grad_.g;
-    g.gReverse = gReverse_;
+    StoredKernel<Dim, MemorySpace> g;
+    setFactors(g);
+    g.slope = pairSlope_;
+    g.value = pairValue_;
     g.hgWeight = hourglassWeight_;
     return g;
 }
@@ -390,13 +390,13 @@ void Solver<MemorySpace>::withKernels(Function&& f) const
     switch (settings_.dim)
     {
     case 1:
-        stored ? f(storedGradient<1>()) : f(recomputedGradient<1>());
+        stored ? f(storedKernel<1>()) : f(recomputedGradient<1>());
         break;
     case 2:
-        stored ? f(storedGradient<2>()) : f(recomputedGradient<2>());
+        stored ? f(storedKernel<2>()) : f(recomputedGradient<2>());
         break;
     default:
-        stored ? f(storedGradient<3>()) : f(recomputedGradient<3>());
+        stored ? f(storedKernel<3>()) : f(recomputedGradient<3>());
         break;
     }
 }

@@ -12,7 +12,9 @@
 //   f(x) = q_trial - 3 G x - sigma_y(eps_p + x, x / dt, T) = 0,   x = d eps_p,
 // (backward Euler in eps_p and its rate, temperature held at its start-of-step value) with a
 // bracketed Newton iteration. f is strictly decreasing for B, C >= 0, f(0) > 0 on yield and
-// f((q_trial - sigma_y(eps_p, 0, T)) / 3G) <= 0, so the root is bracketed and unique.
+// f((q_trial - sigma_y(eps_p, 0, T)) / 3G) <= 0, so the root is bracketed and unique. The
+// iteration starts from the caller's guess where it lies inside the bracket (the last step's
+// increment: the plastic rate changes little from step to step), else from the upper end.
 #include <tlsph/materials/J2.hpp>
 
 namespace tlsph
@@ -65,14 +67,18 @@ struct JohnsonCookStrength
     }
 
     // s: trial deviator in, returned deviator out. Returns d eps_p; sigmaY receives the flow
-    // stress at the end of the step (the radius the deviator was returned to).
-    KOKKOS_INLINE_FUNCTION double returnMap(Mat3& s, double G, double epsP, double T, double dt,
+    // stress at the end of the step (the radius the deviator was returned to; 0 when the step
+    // is elastic). guess: a first d eps_p to try (ignored outside the bracket).
+    KOKKOS_INLINE_FUNCTION double returnMap(Mat3& s, double G, double epsP, double T, double dt, double guess,
                                             double& sigmaY) const
     {
         double const q = vonMises(s);
         double const theta = thermalFactor(T);
-        sigmaY = hardening(epsP) * theta; // rate factor 1 at zero plastic rate
-        if (q <= sigmaY)
+        sigmaY = 0.0;
+        if (q <= A * theta)
+            return 0.0; // below the initial yield stress: elastic without the hardening's pow
+        double const sy0 = hardening(epsP) * theta; // rate factor 1 at zero plastic rate
+        if (q <= sy0)
             return 0.0;
         if (theta <= 0.0)
         { // molten: no strength
@@ -82,11 +88,12 @@ struct JohnsonCookStrength
         }
         double const invDt = dt > 0.0 ? 1.0 / dt : 0.0;
         double lo = 0.0;
-        double hi = (q - sigmaY) / (3.0 * G);
-        double x = hi;
+        double hi = (q - sy0) / (3.0 * G);
+        double x = guess > lo && guess < hi ? guess : hi;
         double dxOld = hi - lo;
         double dx = dxOld;
         double sy = 0.0;
+        bool syAtX = false; // sy belongs to the final x
         for (int it = 0; it < 200; ++it)
         {
             double const e = epsP + x;
@@ -100,7 +107,10 @@ struct JohnsonCookStrength
             else
                 hi = x;
             if (math::fabs(f) <= 1.0e-14 * q || hi - lo <= 1.0e-15 * hi)
+            {
+                syAtX = true;
                 break;
+            }
             // df/dx = -3G - d sigma_y / dx
             double dsy = 0.0;
             if (e > 0.0 && B != 0.0)
@@ -126,8 +136,9 @@ struct JohnsonCookStrength
             if (math::fabs(dx) <= 1.0e-16 * hi)
                 break;
         }
-        // Evaluate at the final iterate so that the returned radius and d eps_p agree.
-        sy = hardening(epsP + x) * rateFactor(x * invDt) * theta; // flowStress without a second thermal pow
+        // The flow stress at the final iterate, so that the returned radius and d eps_p agree.
+        if (!syAtX)
+            sy = hardening(epsP + x) * rateFactor(x * invDt) * theta; // flowStress without a second thermal pow
         sigmaY = sy;
         s = (sy / q) * s;
         return x;

@@ -217,7 +217,7 @@ struct Material
             dEpsP = linearHardening.returnMap(sNew, G, state.epsP, sigmaY);
             break;
         case StrengthModel::JohnsonCook:
-            dEpsP = johnsonCook.returnMap(sNew, G, state.epsP, state.temperature, dt, sigmaY);
+            dEpsP = johnsonCook.returnMap(sNew, G, state.epsP, state.temperature, dt, state.epsPRate * dt, sigmaY);
             break;
         default:
             break;

@@ -95,96 +95,72 @@ struct KinematicsStress
         }
         PairIndex const end = rows.end(i);
         int const stride = rows.stride();
-        if constexpr (Gradient::factored)
+        // Sums with the raw kernel gradient, the row's correction applied once after the loop.
+        double H[Dim][Dim] = {}, Hd[Dim][Dim] = {}, hw[Dim] = {}, hwd[Dim] = {};
+        double Hr[Dim][Dim] = {}, hwr[Dim] = {};
+        for (PairIndex p = rows.begin(i); p < end; p += stride)
         {
-            // Sums with the raw kernel gradient, the row's correction applied once after the loop.
-            double H[Dim][Dim] = {}, Hd[Dim][Dim] = {}, hw[Dim] = {}, hwd[Dim] = {};
-            double Hr[Dim][Dim] = {}, hwr[Dim] = {};
-            bool const shepardTerm = grad.shepardTerm;
-            for (PairIndex p = rows.begin(i); p < end; p += stride)
-            {
-                int j = indices(p);
-                double wF, wV, wR;
-                if (j == i || !weights(p, changes, j, wF, wV, wR))
-                    continue; // broken, or the self pair (no contribution)
-                auto const q = grad.pair(row, j);
-                double const vol = volume0(j);
-                for (int a = 0; a < Dim; ++a)
-                {
-                    double const du = vol * (u(j, a) - ui[a]);
-                    double const dv = vol * (v(j, a) - vi[a]);
-                    for (int b = 0; b < Dim; ++b)
-                    {
-                        H[a][b] += wF * du * q.gw[b];
-                        Hd[a][b] += wV * dv * q.gw[b];
-                    }
-                    if (shepardTerm)
-                    {
-                        hw[a] += wF * du * q.w;
-                        hwd[a] += wV * dv * q.w;
-                    }
-                    if (Cohesive && changes)
-                    {
-                        double const duMid = wR * (du - 0.5 * dt * dv);
-                        for (int b = 0; b < Dim; ++b)
-                            Hr[a][b] += duMid * q.gw[b];
-                        if (shepardTerm)
-                            hwr[a] += duMid * q.w;
-                    }
-                }
-            }
+            int j = indices(p);
+            double wF, wV, wR;
+            if (j == i || !weights(p, changes, j, wF, wV, wR))
+                continue; // broken, or the self pair (no contribution)
+            double const vol = volume0(j);
+            auto const q = grad.pair(row, p, j);
             for (int a = 0; a < Dim; ++a)
+            {
+                double const du = vol * (u(j, a) - ui[a]);
+                double const dv = vol * (v(j, a) - vi[a]);
                 for (int b = 0; b < Dim; ++b)
                 {
-                    double const cb = grad.c(i, b);
-                    G[a][b] = -hw[a] * cb;
-                    Gd[a][b] = -hwd[a] * cb;
-                    if constexpr (Cohesive)
-                        Gr[a][b] = -hwr[a] * cb;
-                    for (int k = 0; k < Dim; ++k)
-                    {
-                        double const A = grad.A(i, k, b);
-                        G[a][b] += H[a][k] * A;
-                        Gd[a][b] += Hd[a][k] * A;
-                        if constexpr (Cohesive)
-                            Gr[a][b] += Hr[a][k] * A;
-                    }
+                    H[a][b] += wF * du * q.gw[b];
+                    Hd[a][b] += wV * dv * q.gw[b];
                 }
+                if (Cohesive && changes)
+                {
+                    double const duMid = wR * (du - 0.5 * dt * dv);
+                    for (int b = 0; b < Dim; ++b)
+                        Hr[a][b] += duMid * q.gw[b];
+                }
+            }
         }
-        else
-        {
+        // The sums with W (a Shepard term: Shepard and mixed corrections only) in a pass of their
+        // own, so that the first keeps its sums in registers (measured: perf/README.md).
+        if (grad.shepardTerm)
             for (PairIndex p = rows.begin(i); p < end; p += stride)
             {
                 int j = indices(p);
                 double wF, wV, wR;
                 if (j == i || !weights(p, changes, j, wF, wV, wR))
-                    continue; // broken, or the self pair (no contribution)
-                auto const q = grad.pair(row, j, false);
-                double g[Dim];
-                grad.gIJ(row, p, q, g);
+                    continue;
                 double const vol = volume0(j);
+                double const w = grad.kernelValue(row, p, j);
                 for (int a = 0; a < Dim; ++a)
                 {
                     double const du = vol * (u(j, a) - ui[a]);
                     double const dv = vol * (v(j, a) - vi[a]);
-                    for (int b = 0; b < Dim; ++b)
-                    {
-                        if constexpr (Cohesive)
-                        {
-                            G[a][b] += wF * du * g[b];
-                            Gd[a][b] += wV * dv * g[b];
-                            if (changes)
-                                Gr[a][b] += wR * (du - 0.5 * dt * dv) * g[b];
-                        }
-                        else
-                        {
-                            G[a][b] += du * g[b];
-                            Gd[a][b] += dv * g[b];
-                        }
-                    }
+                    hw[a] += wF * du * w;
+                    hwd[a] += wV * dv * w;
+                    if (Cohesive && changes)
+                        hwr[a] += wR * (du - 0.5 * dt * dv) * w;
                 }
             }
-        }
+        for (int a = 0; a < Dim; ++a)
+            for (int b = 0; b < Dim; ++b)
+            {
+                double const cb = grad.c(i, b);
+                G[a][b] = -hw[a] * cb;
+                Gd[a][b] = -hwd[a] * cb;
+                if constexpr (Cohesive)
+                    Gr[a][b] = -hwr[a] * cb;
+                for (int k = 0; k < Dim; ++k)
+                {
+                    double const A = grad.A(i, k, b);
+                    G[a][b] += H[a][k] * A;
+                    Gd[a][b] += Hd[a][k] * A;
+                    if constexpr (Cohesive)
+                        Gr[a][b] += Hr[a][k] * A;
+                }
+            }
         Mat3 Fn = Mat3::identity(), Fd, Fr;
         for (int a = 0; a < Dim; ++a)
             for (int b = 0; b < Dim; ++b)
@@ -213,13 +189,10 @@ struct KinematicsStress
         {
             finishParticleStep(i, loadTensor(F, i), Fn, Fd, false, dt, F, stress, flags);
         }
-        if constexpr (Gradient::factored)
-        {
-            tlsph::factorStress(i, stress.P, grad.A, grad.c, Q, r);
-            if constexpr (Dim == 2)
-                if (axisymmetry.on) // the force's factors carry R P (tlsph/step/Axisymmetric.hpp)
-                    axisymmetry.ringWeightFactors(i, Q, r);
-        }
+        tlsph::factorStress(i, stress.P, grad.A, grad.c, Q, r);
+        if constexpr (Dim == 2)
+            if (axisymmetry.on) // the force's factors carry R P (tlsph/step/Axisymmetric.hpp)
+                axisymmetry.ringWeightFactors(i, Q, r);
     }
 };
 } // namespace tlsph

@@ -6,7 +6,8 @@
 //   f_hg,I = - alpha E / 2 sum_J V_I V_J W(|X_IJ|) / |X_IJ|^2 (eps_I + eps_J) . x_IJ / |x_IJ|^2 x_IJ,
 //   eps_I = F_I X_IJ - x_IJ,
 // the part of the pair's motion that the deformation gradients do not explain. Templated on the
-// dimension and the gradient source (tlsph/PairGradient.hpp); a broken pair's index is -1 - J.
+// dimension and the gradient source (tlsph/PairGradient.hpp, factored: the variational form reads
+// Q_J = P_J A_J^T per neighbour, no g_JI); a broken pair's index is -1 - J.
 // Axisymmetric 2D bodies (the flag Axisymmetric, so that the plane and 3D kernels stay as they are)
 // sum the ring-weighted stress R P over the (r, z) plane, weight the hourglass pairs by their mean
 // radius and add the hoop force -A_I P_tt,I (tlsph/step/Axisymmetric.hpp).
@@ -80,6 +81,63 @@ struct TotalLagrangianForce
             return P(j, c, b);
     }
 
+    // Row i's pair sums: f (the difference form's, or the variational form's neighbour part),
+    // gsum = sum_J V_J gradW (variational) and the hourglass force fhg.
+    template <bool Variational, bool Hourglass>
+    KOKKOS_INLINE_FUNCTION void pairSums(int i, typename Gradient::Row const& row, double const (&Pi)[Dim][Dim],
+                                         double const (&Fi)[Dim][Dim], double const (&xi)[Dim], double hgScale,
+                                         double (&f)[Dim], double (&gsum)[Dim], double (&fhg)[Dim]) const
+    {
+        PairIndex const end = rows.end(i);
+        int const stride = rows.stride();
+        for (PairIndex p = rows.begin(i); p < end; p += stride)
+        {
+            int const j = indices(p);
+            if (j < 0 || j == i)
+                continue; // broken, or the self pair
+            double vj = volume0(j);
+            if constexpr (Cohesive)
+                vj *= phi(p);
+            auto const q = grad.pair(row, p, j);
+            if constexpr (Variational)
+            {
+                for (int c = 0; c < Dim; ++c)
+                {
+                    double qg = 0.0;
+                    for (int b = 0; b < Dim; ++b)
+                        qg += Q(j, c, b) * q.gw[b];
+                    f[c] -= vj * qg;
+                }
+                for (int b = 0; b < Dim; ++b)
+                    gsum[b] += vj * q.gw[b];
+            }
+            else
+            {
+                // The pair's term summed apart and added to f once: a sum into f[c] per
+                // component would chain Dim dependent additions per pair.
+                double gij[Dim];
+                grad.gIJ(i, q, grad.shepardTerm ? grad.kernelValue(row, p, j) : 0.0, gij);
+                for (int c = 0; c < Dim; ++c)
+                {
+                    double t = 0.0;
+                    for (int b = 0; b < Dim; ++b)
+                        t += (flux(j, c, b) - Pi[c][b]) * gij[b];
+                    f[c] -= vj * t;
+                }
+            }
+            if constexpr (Hourglass)
+            {
+                double xc[Dim];
+                double mag = hgScale * vj * grad.hourglassWeight(p, q) *
+                             Impl::hourglassStretch<Dim>(Fi, F, x, xi, j, q.d, xc);
+                if constexpr (Axisymmetric)
+                    mag *= 0.5 * (axisymmetry.ring(i) + math::fabs(axisymmetry.ring(j))); // per radian
+                for (int c = 0; c < Dim; ++c)
+                    fhg[c] += mag * xc[c];
+            }
+        }
+    }
+
     // Internal and hourglass forces of particle i.
     KOKKOS_INLINE_FUNCTION void operator()(int i, double fOut[Dim], double fhgOut[Dim]) const
     {
@@ -102,90 +160,56 @@ struct TotalLagrangianForce
                 Fi[c][b] = alpha > 0.0 ? F(i, c, b) : 0.0;
             }
         }
-        // Factored variational form: sum_J V_J gradW, sum_J V_J W and sum_J V_J W r_J, applied
-        // with Q_I and r_I after the loop.
+        // Factored variational form (tlsph/PairGradient.hpp): sum_J V_J gradW, sum_J V_J W and
+        // sum_J V_J W r_J, applied with Q_I and r_I after the loop.
         double gsum[Dim] = {}, rsum[Dim] = {}, wsum = 0.0;
-        bool const shepardTerm = Gradient::factored && grad.shepardTerm;
+        bool const shepardTerm = grad.shepardTerm;
         PairIndex const end = rows.end(i);
         int const stride = rows.stride();
-        for (PairIndex p = rows.begin(i); p < end; p += stride)
+        // The momentum form and the hourglass term as compile-time choices of the pair loop:
+        // a loop without branches keeps its sums in registers (measured: perf/README.md).
+        if (variational)
         {
-            int const j = indices(p);
-            if (j < 0 || j == i)
-                continue; // broken, or the self pair
-            double vj = volume0(j);
-            if constexpr (Cohesive)
-                vj *= phi(p);
-            auto const q = grad.pair(row, j, alpha > 0.0);
-            if constexpr (Gradient::factored)
-            {
-                if (variational)
-                {
-                    for (int c = 0; c < Dim; ++c)
-                    {
-                        double qg = 0.0;
-                        for (int b = 0; b < Dim; ++b)
-                            qg += Q(j, c, b) * q.gw[b];
-                        f[c] -= vj * qg;
-                        if (shepardTerm)
-                            rsum[c] -= vj * q.w * r(j, c);
-                    }
-                    for (int b = 0; b < Dim; ++b)
-                        gsum[b] += vj * q.gw[b];
-                    wsum += vj * q.w;
-                }
-                else
-                {
-                    double gij[Dim];
-                    grad.gIJ(i, q, gij);
-                    for (int c = 0; c < Dim; ++c)
-                        for (int b = 0; b < Dim; ++b)
-                            f[c] -= vj * (flux(j, c, b) - Pi[c][b]) * gij[b];
-                }
-            }
-            else
-            {
-                double gij[Dim];
-                grad.gIJ(row, p, q, gij);
-                if (variational)
-                {
-                    double gji[Dim];
-                    grad.gJI(row, p, j, q, gji);
-                    for (int c = 0; c < Dim; ++c)
-                        for (int b = 0; b < Dim; ++b)
-                            f[c] += vj * (flux(j, c, b) * gji[b] - Pi[c][b] * gij[b]);
-                }
-                else
-                {
-                    for (int c = 0; c < Dim; ++c)
-                        for (int b = 0; b < Dim; ++b)
-                            f[c] -= vj * (flux(j, c, b) - Pi[c][b]) * gij[b];
-                }
-            }
             if (alpha > 0.0)
+                pairSums<true, true>(i, row, Pi, Fi, xi, hgScale, f, gsum, fhg);
+            else
+                pairSums<true, false>(i, row, Pi, Fi, xi, hgScale, f, gsum, fhg);
+        }
+        else
+        {
+            if (alpha > 0.0)
+                pairSums<false, true>(i, row, Pi, Fi, xi, hgScale, f, gsum, fhg);
+            else
+                pairSums<false, false>(i, row, Pi, Fi, xi, hgScale, f, gsum, fhg);
+        }
+        if (variational && shepardTerm)
+        {
+            // The sums with W in a pass of their own (Shepard and mixed corrections only), as in
+            // the kinematics: the first pass keeps its sums in registers.
+            for (PairIndex p = rows.begin(i); p < end; p += stride)
             {
-                double xc[Dim];
-                double mag =
-                    hgScale * vj * grad.hourglassWeight(p, q) * Impl::hourglassStretch<Dim>(Fi, F, x, xi, j, q.d, xc);
-                if constexpr (Axisymmetric)
-                    mag *= 0.5 * (axisymmetry.ring(i) + math::fabs(axisymmetry.ring(j))); // per radian
+                int const j = indices(p);
+                if (j < 0 || j == i)
+                    continue;
+                double vj = volume0(j);
+                if constexpr (Cohesive)
+                    vj *= phi(p);
+                double const w = grad.kernelValue(row, p, j);
                 for (int c = 0; c < Dim; ++c)
-                    fhg[c] += mag * xc[c];
+                    rsum[c] -= vj * w * r(j, c);
+                wsum += vj * w;
             }
         }
-        if constexpr (Gradient::factored)
-        {
-            if (variational)
-                for (int c = 0; c < Dim; ++c)
-                {
-                    double qg = 0.0;
-                    for (int b = 0; b < Dim; ++b)
-                        qg += Q(i, c, b) * gsum[b];
-                    f[c] -= qg;
-                    if (shepardTerm)
-                        f[c] += r(i, c) * wsum + rsum[c];
-                }
-        }
+        if (variational)
+            for (int c = 0; c < Dim; ++c)
+            {
+                double qg = 0.0;
+                for (int b = 0; b < Dim; ++b)
+                    qg += Q(i, c, b) * gsum[b];
+                f[c] -= qg;
+                if (shepardTerm)
+                    f[c] += r(i, c) * wsum + rsum[c];
+            }
         if constexpr (Axisymmetric)
             f[0] -= P(i, 2, 2); // the hoop force over A_I (the factor of the next lines)
         for (int c = 0; c < Dim; ++c)
