@@ -336,7 +336,7 @@ TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedKernelsGiveTheSameMotion)
                 auto const [dv, vScale] = largestDifference(v[0], v[1]);
                 auto const [ds, sScale] = largestDifference(sig[0], sig[1]);
                 ASSERT_GT(vScale, 0.1) << "the block moves";
-                // Round-off growth over the run: measured up to 7e-13 of the scale (3D, mixed).
+                // Round-off growth over the run: measured up to 1.3e-12 of the scale (3D, Method B).
                 EXPECT_LE(dv, 1e-10 * vScale);
                 EXPECT_LE(ds, 1e-10 * sScale);
                 std::printf("[gradient source] %dD %s %s: stored vs recomputed |dv| %.1e of %.2f m/s, |dsigma| "

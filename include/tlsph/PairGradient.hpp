@@ -89,7 +89,8 @@ struct FactoredGradient
 
     // The reference separation d = X_J - X_I, the raw kernel value W(|d|) and |d|^2 (recomputed
     // source only: its hourglass weight; kernelValue() gives W to both), and the kernel's
-    // gradient with respect to X_J.
+    // gradient with respect to X_J times the `scale` pair() was given (the loops' V_J: one
+    // multiply per pair, not one per component).
     struct Pair
     {
         double d[Dim];
@@ -124,7 +125,7 @@ struct RecomputedGradient : FactoredGradient<Dim, MemorySpace>
     using typename Base::Pair;
     using typename Base::Row;
 
-    KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, PairIndex, int j) const
+    KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, PairIndex, int j, double scale) const
     {
         Pair q;
         this->separation(r, j, q);
@@ -133,6 +134,7 @@ struct RecomputedGradient : FactoredGradient<Dim, MemorySpace>
             q.r2 += q.d[a] * q.d[a];
         double s;
         r.evaluate(math::sqrt(q.r2), q.w, s);
+        s *= scale;
         for (int a = 0; a < Dim; ++a)
             q.gw[a] = s * q.d[a];
         return q;
@@ -145,7 +147,7 @@ struct RecomputedGradient : FactoredGradient<Dim, MemorySpace>
     }
 
     // W_IJ alone (the Shepard term's pass).
-    KOKKOS_INLINE_FUNCTION double kernelValue(Row const& r, PairIndex p, int j) const { return pair(r, p, j).w; }
+    KOKKOS_INLINE_FUNCTION double kernelValue(Row const& r, PairIndex p, int j) const { return pair(r, p, j, 1.0).w; }
 };
 
 // The kernel's slope (and value) read per pair, filled once by fillPairKernel.
@@ -159,11 +161,11 @@ struct StoredKernel : FactoredGradient<Dim, MemorySpace>
     DenseScalars<double const> value; // W_IJ (only with a Shepard term)
     DenseScalars<double const> hgWeight; // W_IJ / |X_IJ|^2 (only with hourglass control)
 
-    KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, PairIndex p, int j) const
+    KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, PairIndex p, int j, double scale) const
     {
         Pair q;
         this->separation(r, j, q);
-        double const s = slope(p);
+        double const s = scale * slope(p);
         q.w = 0.0; // kernelValue(), where a Shepard term needs it
         for (int a = 0; a < Dim; ++a)
             q.gw[a] = s * q.d[a];

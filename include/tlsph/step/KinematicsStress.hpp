@@ -104,12 +104,11 @@ struct KinematicsStress
             double wF, wV, wR;
             if (j == i || !weights(p, changes, j, wF, wV, wR))
                 continue; // broken, or the self pair (no contribution)
-            double const vol = volume0(j);
-            auto const q = grad.pair(row, p, j);
+            auto const q = grad.pair(row, p, j, volume0(j)); // V_J gradW
             for (int a = 0; a < Dim; ++a)
             {
-                double const du = vol * (u(j, a) - ui[a]);
-                double const dv = vol * (v(j, a) - vi[a]);
+                double const du = u(j, a) - ui[a];
+                double const dv = v(j, a) - vi[a];
                 for (int b = 0; b < Dim; ++b)
                 {
                     H[a][b] += wF * du * q.gw[b];

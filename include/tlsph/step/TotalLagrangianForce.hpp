@@ -98,7 +98,7 @@ struct TotalLagrangianForce
             double vj = volume0(j);
             if constexpr (Cohesive)
                 vj *= phi(p);
-            auto const q = grad.pair(row, p, j);
+            auto const q = grad.pair(row, p, j, vj); // V_J gradW (times phi)
             if constexpr (Variational)
             {
                 for (int c = 0; c < Dim; ++c)
@@ -106,23 +106,23 @@ struct TotalLagrangianForce
                     double qg = 0.0;
                     for (int b = 0; b < Dim; ++b)
                         qg += Q(j, c, b) * q.gw[b];
-                    f[c] -= vj * qg;
+                    f[c] -= qg;
                 }
                 for (int b = 0; b < Dim; ++b)
-                    gsum[b] += vj * q.gw[b];
+                    gsum[b] += q.gw[b];
             }
             else
             {
                 // The pair's term summed apart and added to f once: a sum into f[c] per
                 // component would chain Dim dependent additions per pair.
-                double gij[Dim];
-                grad.gIJ(i, q, grad.shepardTerm ? grad.kernelValue(row, p, j) : 0.0, gij);
+                double gij[Dim]; // V_J g_IJ
+                grad.gIJ(i, q, grad.shepardTerm ? vj * grad.kernelValue(row, p, j) : 0.0, gij);
                 for (int c = 0; c < Dim; ++c)
                 {
                     double t = 0.0;
                     for (int b = 0; b < Dim; ++b)
                         t += (flux(j, c, b) - Pi[c][b]) * gij[b];
-                    f[c] -= vj * t;
+                    f[c] -= t;
                 }
             }
             if constexpr (Hourglass)
