@@ -71,7 +71,8 @@ struct FactoredGradient
     // Per row, ghosts included (mirrors of their sources): A_I and c_I.
     DenseTensors<double const> A;
     DenseVectors<double const> c;
-    bool shepardTerm = false;            // some body's c_I is not zero
+    DenseScalars<double const> volume; // V_J, the reference volumes (constant over a run)
+    bool shepardTerm = false;          // some body's c_I is not zero
 
     using Row = KernelRow<Dim>;
 
@@ -88,9 +89,10 @@ struct FactoredGradient
     }
 
     // The reference separation d = X_J - X_I, the raw kernel value W(|d|) and |d|^2 (recomputed
-    // source only: its hourglass weight; kernelValue() gives W to both), and the kernel's
-    // gradient with respect to X_J times the `scale` pair() was given (the loops' V_J: one
-    // multiply per pair, not one per component).
+    // source only: its hourglass weight; kernelValue() gives V_J W to both), and V_J gradW_IJ, the
+    // kernel's gradient with respect to X_J times the neighbour's volume (every loop weights
+    // its pairs by it: one multiply per pair, or none when stored) and the `scale` pair() was
+    // given (a cohesive pair's integrity; 1 otherwise).
     struct Pair
     {
         double d[Dim];
@@ -134,20 +136,23 @@ struct RecomputedGradient : FactoredGradient<Dim, MemorySpace>
             q.r2 += q.d[a] * q.d[a];
         double s;
         r.evaluate(math::sqrt(q.r2), q.w, s);
-        s *= scale;
+        s = this->volume(j) * s * scale;
         for (int a = 0; a < Dim; ++a)
             q.gw[a] = s * q.d[a];
         return q;
     }
 
-    // W(|X_IJ|) / |X_IJ|^2, the hourglass term's weight of the pair (as fillPairKernel stores it).
-    KOKKOS_INLINE_FUNCTION double hourglassWeight(PairIndex, Pair const& q) const
+    // V_J W(|X_IJ|) / |X_IJ|^2, the hourglass term's weight of the pair (as fillPairKernel stores it).
+    KOKKOS_INLINE_FUNCTION double hourglassWeight(PairIndex, int j, Pair const& q) const
     {
-        return q.r2 > 0.0 ? q.w / q.r2 : 0.0;
+        return this->volume(j) * (q.r2 > 0.0 ? q.w / q.r2 : 0.0);
     }
 
-    // W_IJ alone (the Shepard term's pass).
-    KOKKOS_INLINE_FUNCTION double kernelValue(Row const& r, PairIndex p, int j) const { return pair(r, p, j, 1.0).w; }
+    // V_J W_IJ alone (the Shepard term's pass).
+    KOKKOS_INLINE_FUNCTION double kernelValue(Row const& r, PairIndex p, int j) const
+    {
+        return this->volume(j) * pair(r, p, j, 1.0).w;
+    }
 };
 
 // The kernel's slope (and value) read per pair, filled once by fillPairKernel.
@@ -157,9 +162,9 @@ struct StoredKernel : FactoredGradient<Dim, MemorySpace>
     using Base = FactoredGradient<Dim, MemorySpace>;
     using typename Base::Pair;
     using typename Base::Row;
-    DenseScalars<double const> slope; // s_IJ
-    DenseScalars<double const> value; // W_IJ (only with a Shepard term)
-    DenseScalars<double const> hgWeight; // W_IJ / |X_IJ|^2 (only with hourglass control)
+    DenseScalars<double const> slope;    // V_J s_IJ
+    DenseScalars<double const> value;    // V_J W_IJ (only with a Shepard term)
+    DenseScalars<double const> hgWeight; // V_J W_IJ / |X_IJ|^2 (only with hourglass control)
 
     KOKKOS_INLINE_FUNCTION Pair pair(Row const& r, PairIndex p, int j, double scale) const
     {
@@ -172,13 +177,14 @@ struct StoredKernel : FactoredGradient<Dim, MemorySpace>
         return q;
     }
 
-    KOKKOS_INLINE_FUNCTION double hourglassWeight(PairIndex p, Pair const&) const { return hgWeight(p); }
+    KOKKOS_INLINE_FUNCTION double hourglassWeight(PairIndex p, int, Pair const&) const { return hgWeight(p); }
     KOKKOS_INLINE_FUNCTION double kernelValue(Row const&, PairIndex p, int) const { return value(p); }
 };
 
-// The stored source's per-pair slope s_IJ, the kernel value W_IJ (`value` not empty: a Shepard
-// term) and the hourglass weight W_IJ / |X_IJ|^2 (`hgWeight` not empty), of rows [0, rows):
-// the reference geometry never changes, so once. Broken pairs (index -1 - J) get theirs too.
+// The stored source's per-pair slope V_J s_IJ, the kernel value V_J W_IJ (`value` not empty: a
+// Shepard term) and the hourglass weight V_J W_IJ / |X_IJ|^2 (`hgWeight` not empty), of rows
+// [0, rows): the reference geometry and volumes never change, so once. Broken pairs (index
+// -1 - J) get theirs too.
 template <int Dim, class ExecSpace, class MemorySpace>
 void fillPairKernel(ExecSpace const& space, FactoredGradient<Dim, MemorySpace> const& grad, PairRows const& rows,
                     Kokkos::View<LocalIndex const*, MemorySpace> const& indices, int rowCount,
@@ -192,20 +198,21 @@ void fillPairKernel(ExecSpace const& space, FactoredGradient<Dim, MemorySpace> c
             auto const r = grad.row(i);
             for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
             {
-                int const k = indices(p);
+                int const k = indices(p), j = k < 0 ? -1 - k : k;
                 typename FactoredGradient<Dim, MemorySpace>::Pair q;
-                grad.separation(r, k < 0 ? -1 - k : k, q);
+                grad.separation(r, j, q);
                 double r2 = 0.0;
                 for (int a = 0; a < Dim; ++a)
                     r2 += q.d[a] * q.d[a];
                 double w, s;
                 r.evaluate(math::sqrt(r2), w, s);
+                double const vj = grad.volume(j);
                 if (withSlope)
-                    slope(p) = s;
+                    slope(p) = vj * s;
                 if (withValue)
-                    value(p) = w;
+                    value(p) = vj * w;
                 if (withWeight)
-                    hgWeight(p) = r2 > 0.0 ? w / r2 : 0.0;
+                    hgWeight(p) = vj * (r2 > 0.0 ? w / r2 : 0.0);
             }
         });
 }

@@ -340,6 +340,7 @@ void Solver<MemorySpace>::setFactors(Gradient& g) const
     g.options = gradientOptions_;
     g.A = rowA_;
     g.c = rowC_;
+    g.volume = p_.volume0;
     g.shepardTerm = shepardTerm_;
 }
 

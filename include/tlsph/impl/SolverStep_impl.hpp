@@ -98,7 +98,6 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt)
                 k.grad = grad;
                 k.u = p_.u;
                 k.v = p_.v;
-                k.volume0 = p_.volume0;
                 k.F = p_.F;
                 k.stress = stress;
                 k.flags = flags_;

@@ -36,7 +36,6 @@ struct KinematicsStress
     DenseScalars<LocalIndex const> indices;
     Gradient grad;
     DenseVectors<double const> u, v;
-    DenseScalars<double const> volume0;
     typename Views<MemorySpace>::Tensor F;
     ParticleStress<MemorySpace> stress;
     StepFlags<MemorySpace> flags;
@@ -104,7 +103,7 @@ struct KinematicsStress
             double wF, wV, wR;
             if (j == i || !weights(p, changes, j, wF, wV, wR))
                 continue; // broken, or the self pair (no contribution)
-            auto const q = grad.pair(row, p, j, volume0(j)); // V_J gradW
+            auto const q = grad.pair(row, p, j, 1.0); // V_J gradW
             for (int a = 0; a < Dim; ++a)
             {
                 double const du = u(j, a) - ui[a];
@@ -131,12 +130,11 @@ struct KinematicsStress
                 double wF, wV, wR;
                 if (j == i || !weights(p, changes, j, wF, wV, wR))
                     continue;
-                double const vol = volume0(j);
-                double const w = grad.kernelValue(row, p, j);
+                double const w = grad.kernelValue(row, p, j); // V_J W
                 for (int a = 0; a < Dim; ++a)
                 {
-                    double const du = vol * (u(j, a) - ui[a]);
-                    double const dv = vol * (v(j, a) - vi[a]);
+                    double const du = u(j, a) - ui[a];
+                    double const dv = v(j, a) - vi[a];
                     hw[a] += wF * du * w;
                     hwd[a] += wV * dv * w;
                     if (Cohesive && changes)

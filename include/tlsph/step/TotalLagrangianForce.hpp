@@ -95,10 +95,10 @@ struct TotalLagrangianForce
             int const j = indices(p);
             if (j < 0 || j == i)
                 continue; // broken, or the self pair
-            double vj = volume0(j);
+            double scale = 1.0;
             if constexpr (Cohesive)
-                vj *= phi(p);
-            auto const q = grad.pair(row, p, j, vj); // V_J gradW (times phi)
+                scale = phi(p);
+            auto const q = grad.pair(row, p, j, scale); // V_J gradW (times phi)
             if constexpr (Variational)
             {
                 for (int c = 0; c < Dim; ++c)
@@ -116,7 +116,7 @@ struct TotalLagrangianForce
                 // The pair's term summed apart and added to f once: a sum into f[c] per
                 // component would chain Dim dependent additions per pair.
                 double gij[Dim]; // V_J g_IJ
-                grad.gIJ(i, q, grad.shepardTerm ? vj * grad.kernelValue(row, p, j) : 0.0, gij);
+                grad.gIJ(i, q, grad.shepardTerm ? scale * grad.kernelValue(row, p, j) : 0.0, gij);
                 for (int c = 0; c < Dim; ++c)
                 {
                     double t = 0.0;
@@ -128,14 +128,16 @@ struct TotalLagrangianForce
             if constexpr (Hourglass)
             {
                 double xc[Dim];
-                double mag = hgScale * vj * grad.hourglassWeight(p, q) *
-                             Impl::hourglassStretch<Dim>(Fi, F, x, xi, j, q.d, xc);
+                double mag = scale * grad.hourglassWeight(p, j, q) * Impl::hourglassStretch<Dim>(Fi, F, x, xi, j, q.d, xc);
                 if constexpr (Axisymmetric)
                     mag *= 0.5 * (axisymmetry.ring(i) + math::fabs(axisymmetry.ring(j))); // per radian
                 for (int c = 0; c < Dim; ++c)
                     fhg[c] += mag * xc[c];
             }
         }
+        if constexpr (Hourglass)
+            for (int c = 0; c < Dim; ++c)
+                fhg[c] *= hgScale; // -alpha E V_I / 2, once per row
     }
 
     // Internal and hourglass forces of particle i.
@@ -191,13 +193,12 @@ struct TotalLagrangianForce
                 int const j = indices(p);
                 if (j < 0 || j == i)
                     continue;
-                double vj = volume0(j);
+                double w = grad.kernelValue(row, p, j); // V_J W
                 if constexpr (Cohesive)
-                    vj *= phi(p);
-                double const w = grad.kernelValue(row, p, j);
+                    w *= phi(p);
                 for (int c = 0; c < Dim; ++c)
-                    rsum[c] -= vj * w * r(j, c);
-                wsum += vj * w;
+                    rsum[c] -= w * r(j, c);
+                wsum += w;
             }
         }
         if (variational)
