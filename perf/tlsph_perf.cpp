@@ -406,7 +406,7 @@ int main(int argc, char* argv[])
     int threads = 0;
     bool contact = false;
     std::vector<long> meshFill;
-    auto source = tlsph::PairGradientSource::Recomputed;
+    auto source = tlsph::PairGradientSource::Automatic; // as the solver: stored on the host, recomputed on a GPU
     int sliceWidth = 0; // automatic
     auto problem = Problem::Elastic;
     for (int i = 1; i < argc; ++i)

@@ -7,13 +7,14 @@
 //
 //   RecomputedGradient  the kernel evaluated in the loop from X_I and X_J: a pair costs its
 //                       4-byte index and a kernel evaluation (a square root, a division).
-//   StoredKernel        s_IJ read from a per-pair array filled once with the same arithmetic
-//                       (8 bytes a pair; W_IJ too where a Shepard term needs it): no kernel
-//                       evaluation, and the same bits as the recomputed source.
+//   StoredKernel        V_J s_IJ read from a per-pair array filled once with the same arithmetic
+//                       (8 bytes a pair; V_J W_IJ too where a Shepard term needs it, and the
+//                       hourglass weight V_J W_IJ / r_IJ^2 where some body has hourglass
+//                       control): no kernel evaluation, and the recomputed source's result to
+//                       round-off.
 //
-// The hourglass weight W_IJ / r_IJ^2 is recomputed or stored the same way (8 bytes a pair where
-// some body has hourglass control). perf/README.md measures the two (and the g_IJ, g_JI vectors
-// stored per pair before, 48 bytes a pair); tests/tstSolverPatch.hpp runs the patch tests with each.
+// perf/README.md measures the two (and the g_IJ, g_JI vectors stored per pair before, 48 bytes a
+// pair); tests/tstSolverPatch.hpp runs the patch tests with each and compares them.
 #include <tlsph/Correction.hpp>
 #include <tlsph/CorrectedGradient.hpp>
 #include <tlsph/SmoothingKernel.hpp>

@@ -58,7 +58,7 @@ struct SolverSettings
     // Cuts whose crossing reference pairs are broken before the first step (2D; total Lagrangian).
     std::vector<PreCrack> preCracks;
     // How the total Lagrangian loops get the kernel of g_IJ (tlsph/PairGradient.hpp). Automatic:
-    // its slope stored per pair on the host (8 bytes a pair; measured 1.5x faster per step than
+    // its slope stored per pair on the host (8 bytes a pair; measured 2.3-2.9x faster per step than
     // recomputing it on a CPU), recomputed on a GPU (the index alone per pair: compute is cheaper
     // than bandwidth there).
     PairGradientSource pairGradient = PairGradientSource::Automatic;
@@ -234,9 +234,9 @@ class Solver
     // marked RowRecorrected, their mirror rows, and the pair damage of all.
     void updateRowsThatLostPairs();
     void updatePairDamage();
-    // Recomputes C, B (and an updated Lagrangian g) of the rows rowLostPair_ marks RowRecorrected (all rows
-    // when `all`),
-    // from x and volume, each row with its body's kernel and correction; then the mirror rows.
+    // Recomputes C, B (and an updated Lagrangian g) and A, c of the rows rowLostPair_ marks
+    // RowRecorrected (all rows when `all`) from x and volume, each row with its body's kernel and
+    // correction; then the mirror rows.
     void recomputeGradientRows(bool all, typename Particles::V::Vector const& x,
                                typename Particles::V::Scalar const& volume);
     void setup();
@@ -301,8 +301,8 @@ class Solver
     bool anyCohesive_ = false;
     Kokkos::View<double*, MemorySpace> pairIntegrity_, pairIntegrityChange_, fractureWork_;
     Kokkos::View<int*, MemorySpace> rowIntegrityChanged_;
-    // Stored source, per pair in row order: the kernel slope s_IJ and (with a Shepard term) W_IJ;
-    // with hourglass control (stored source only) W_IJ / |X_IJ|^2.
+    // Stored source, per pair in row order (tlsph/PairGradient.hpp): V_J s_IJ, V_J W_IJ (with a
+    // Shepard term) and V_J W_IJ / |X_IJ|^2 (with hourglass control).
     Kokkos::View<double*, MemorySpace> pairSlope_, pairValue_, hourglassWeight_;
     Kokkos::View<GradientOptions*, MemorySpace> gradientOptions_; // per body
     // Total Lagrangian rows (ghosts included): A_I, c_I of the factored form, and

@@ -79,26 +79,25 @@ void Solver<MemorySpace>::findReversePairs()
 template <class MemorySpace>
 void Solver<MemorySpace>::fillPairKernel()
 {
-    // The reference geometry never changes: the stored source's kernel slopes (and values, for
-    // a Shepard term) and, with hourglass control, the weights W / |X_IJ|^2, once.
-    bool const stored = settings_.pairGradient == PairGradientSource::Stored;
-    bool const weights = stored && anyHourglass_;
-    if (!stored)
+    // The reference geometry and volumes never change: the stored source's V_J s_IJ (and V_J W_IJ,
+    // for a Shepard term) and, with hourglass control, V_J W_IJ / |X_IJ|^2, once.
+    if (settings_.pairGradient != PairGradientSource::Stored)
         return;
     auto const make = [&](char const* label, bool need)
     {
-        return need ? Kokkos::View<double*, MemorySpace>(Kokkos::ViewAllocateWithoutInitializing(label), list_.numPairs())
-                    : Kokkos::View<double*, MemorySpace>();
+        using View = Kokkos::View<double*, MemorySpace>;
+        return need ? View(Kokkos::ViewAllocateWithoutInitializing(label), list_.numPairs()) : View();
     };
     pairSlope_ = make("tlsph::Solver::pairSlope", true);
     pairValue_ = make("tlsph::Solver::pairValue", shepardTerm_);
-    hourglassWeight_ = make("tlsph::Solver::hourglassWeight", weights);
+    hourglassWeight_ = make("tlsph::Solver::hourglassWeight", anyHourglass_);
     auto const fill = [&](auto dim)
     {
         FactoredGradient<decltype(dim)::value, MemorySpace> g;
         setFactors(g);
-        tlsph::fillPairKernel(execution_space(), g, list_.rows(), Kokkos::View<LocalIndex const*, MemorySpace>(list_.indices),
-                       p_.numOwned, pairSlope_, pairValue_, hourglassWeight_);
+        tlsph::fillPairKernel(execution_space(), g, list_.rows(),
+                              Kokkos::View<LocalIndex const*, MemorySpace>(list_.indices), p_.numOwned, pairSlope_,
+                              pairValue_, hourglassWeight_);
     };
     switch (settings_.dim)
     {
@@ -413,7 +412,7 @@ long Solver<MemorySpace>::applyPreCracks()
 template <class MemorySpace>
 void Solver<MemorySpace>::updateRowsThatLostPairs()
 {
-    // Rows marked RowRecorrected get new C_I, B_I (and g) from their remaining reference pairs;
+    // Rows marked RowRecorrected get new C_I, B_I, A_I, c_I from their remaining reference pairs;
     // the others return at once. Nothing is copied to the host.
     recomputeGradientRows(false, p_.X, p_.volume0);
     updatePairDamage();
