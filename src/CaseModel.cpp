@@ -769,15 +769,16 @@ double latticeNeighbours(int dim, double hFactor)
 
 // Memory per particle and per reference pair: the arrays the solver allocates
 // (Solver::allocatedBytes, which tlsph_perf prints), plus the host copies a run makes. On the host
-// the step reads stored gradients (tlsph/PairGradient.hpp): per pair 60 B (neighbour index 4 B,
-// g and g_JI 24 B each, reverse index and reflection 4 B each); per particle 640 B of solver
-// arrays (measured: 3856 B at 53.6 pairs, 64,000 particles), the gid-ordered host copy each output
-// frame and checkpoint makes of the particle fields (about 500 B) and the host-side
-// ParticleBuilder (104 B). A GPU build recomputes g: 4 B per pair, 830 B per particle (1046 B
-// measured at 53.6 pairs). Not counted: contact search lists, mirror particles, temporaries of
-// the neighbour build and HDF5 buffers, so this is an estimate, not a bound.
-constexpr double bytesPerParticleBase = 1250.0;
-constexpr double bytesPerPair = 60.0;
+// the step reads a stored kernel slope (tlsph/PairGradient.hpp): per pair 28 B (neighbour index
+// 4 B, slope 8 B, hourglass weight 8 B, and the reverse-pair index 8 B while the setup cuts the
+// pre-cracks); per particle about 840 B of solver arrays (measured: 1908 B at 53.6 pairs with
+// hourglass control, 64,000 particles), the gid-ordered host copy each output frame and
+// checkpoint makes of the particle fields (about 500 B) and the host-side ParticleBuilder
+// (104 B). A GPU build recomputes the slope: 4 B per pair, 830 B per particle (1050 B measured at
+// 53.6 pairs). Not counted: contact search lists, mirror particles, temporaries of the neighbour
+// build and HDF5 buffers, so this is an estimate, not a bound.
+constexpr double bytesPerParticleBase = 1450.0;
+constexpr double bytesPerPair = 28.0;
 // Particle indices are 32-bit (LocalIndex, maxLatticePoints); CSR positions are 64-bit.
 constexpr double pi = 3.14159265358979323846;
 

@@ -114,7 +114,7 @@ TEST(InputChecks, BodySizeIsEstimatedFromShapeAndSpacing)
     EXPECT_EQ(box.latticePoints, 6000.0);
     EXPECT_EQ(box.particles, 6000.0);
     EXPECT_EQ(box.pairsPerParticle, 57.0); // |k| <= 2.4 on the integer lattice
-    EXPECT_NEAR(box.bytesPerParticle, 1250.0 + 57.0 * 60.0, 1e-9); // src/CaseModel.cpp: 1250 B + 60 B per pair
+    EXPECT_NEAR(box.bytesPerParticle, 1450.0 + 57.0 * 28.0, 1e-9); // src/CaseModel.cpp: 1450 B + 28 B per pair
     auto const ball = tlsph::estimateBodySize(c.bodies[1], 3);
     EXPECT_EQ(ball.latticePoints, 8000.0); // its bounding box
     EXPECT_NEAR(ball.particles, 8000.0 * 3.14159265358979 / 6.0, 1e-6);
@@ -129,7 +129,7 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
 {
     auto const file = writeFile("bar10000.yaml", barCase(10000));
     auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(file));
-    // 10000 particles x (1250 B + 5 pairs x 60 B) = 15.5 MB = 14.8 MiB.
+    // 10000 particles x (1450 B + 5 pairs x 28 B) = 15.9 MB = 15.2 MiB.
     try
     {
         tlsph::buildParticles(c, {1.0e6, "a test limit"});
@@ -140,7 +140,7 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
         std::string const m = e.what();
         EXPECT_EQ(m.rfind(file +
                               ":8:14: key 'bodies[0].spacing': body 'bar' would have about 1e+04 "
-                              "particles (a box of 10 m at spacing 0.001 m) needing about 14.8 MiB",
+                              "particles (a box of 10 m at spacing 0.001 m) needing about 15.2 MiB",
                           0),
                   0u)
             << m;
@@ -174,7 +174,7 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
 
     std::string out, err;
     EXPECT_EQ(command("check " + file + " --max-memory 1M", out, err), 1);
-    EXPECT_NE(err.find("14.8 MiB"), std::string::npos) << err;
+    EXPECT_NE(err.find("15.2 MiB"), std::string::npos) << err;
     EXPECT_NE(err.find("the limit --max-memory gives"), std::string::npos) << err;
     EXPECT_EQ(command("check " + file + " --max-memory 1G", out, err), 0) << err;
     EXPECT_EQ(command("check " + file + " --max-memory 1Q", out, err), 1);

@@ -9,8 +9,8 @@
 // the halo's first layer are the particles the owned rows reach; the second layer, the particles
 // the first layer's rows reach. The rank keeps the reference rows of the first layer too and
 // updates them with the same rules and the same data as their owners (pair breaking, recomputed
-// corrections), so that the reverse gradients g_JI and the pair states of every owned row are
-// those of one rank without sending anything per pair.
+// corrections), so that the neighbours' corrections (A_J in Q_J) and the pair states of every
+// owned row are those of one rank without sending anything per pair.
 #include <tlsph/StepStatus.hpp>
 #include <tlsph/Types.hpp>
 #ifdef TLSPH_HAVE_MPI
