@@ -7,7 +7,6 @@
 
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 namespace tlsph
@@ -91,26 +90,13 @@ void Solver<MemorySpace>::fillPairKernel()
     pairSlope_ = make("tlsph::Solver::pairSlope", true);
     pairValue_ = make("tlsph::Solver::pairValue", shepardTerm_);
     hourglassWeight_ = make("tlsph::Solver::hourglassWeight", anyHourglass_);
-    auto const fill = [&](auto dim)
-    {
-        FactoredGradient<decltype(dim)::value, MemorySpace> g;
-        setFactors(g);
-        tlsph::fillPairKernel(execution_space(), g, list_.rows(),
-                              Kokkos::View<LocalIndex const*, MemorySpace>(list_.indices), p_.numOwned, pairSlope_,
-                              pairValue_, hourglassWeight_);
-    };
-    switch (settings_.dim)
-    {
-    case 1:
-        fill(std::integral_constant<int, 1>());
-        break;
-    case 2:
-        fill(std::integral_constant<int, 2>());
-        break;
-    default:
-        fill(std::integral_constant<int, 3>());
-        break;
-    }
+    withKernels( // the stored source of this dimension (it holds the views just made)
+        [&](auto const& grad)
+        {
+            tlsph::fillPairKernel(execution_space(), grad, list_.rows(),
+                                  Kokkos::View<LocalIndex const*, MemorySpace>(list_.indices), p_.numOwned,
+                                  pairSlope_, pairValue_, hourglassWeight_);
+        });
 }
 
 template <class MemorySpace>
