@@ -103,21 +103,27 @@ KOKKOS_INLINE_FUNCTION double det(Mat3 const& m)
            m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0));
 }
 
-// Closed-form inverse by the adjugate. The caller checks det != 0.
-KOKKOS_INLINE_FUNCTION Mat3 inverse(Mat3 const& m, double d)
+// The cofactor matrix cof(m) = det(m) m^-T: the first Piola-Kirchhoff stress of a Cauchy stress
+// sigma is P = J sigma F^-T = sigma cof(F), with no division.
+KOKKOS_INLINE_FUNCTION Mat3 cofactor(Mat3 const& m)
 {
     Mat3 r;
-    double const s = 1.0 / d;
-    r(0, 0) = (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) * s;
-    r(0, 1) = (m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2)) * s;
-    r(0, 2) = (m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1)) * s;
-    r(1, 0) = (m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2)) * s;
-    r(1, 1) = (m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0)) * s;
-    r(1, 2) = (m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2)) * s;
-    r(2, 0) = (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0)) * s;
-    r(2, 1) = (m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1)) * s;
-    r(2, 2) = (m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0)) * s;
+    r(0, 0) = m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1);
+    r(1, 0) = m(0, 2) * m(2, 1) - m(0, 1) * m(2, 2);
+    r(2, 0) = m(0, 1) * m(1, 2) - m(0, 2) * m(1, 1);
+    r(0, 1) = m(1, 2) * m(2, 0) - m(1, 0) * m(2, 2);
+    r(1, 1) = m(0, 0) * m(2, 2) - m(0, 2) * m(2, 0);
+    r(2, 1) = m(0, 2) * m(1, 0) - m(0, 0) * m(1, 2);
+    r(0, 2) = m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0);
+    r(1, 2) = m(0, 1) * m(2, 0) - m(0, 0) * m(2, 1);
+    r(2, 2) = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
     return r;
+}
+
+// Closed-form inverse by the adjugate, cof(m)^T / d. The caller checks d = det(m) != 0.
+KOKKOS_INLINE_FUNCTION Mat3 inverse(Mat3 const& m, double d)
+{
+    return (1.0 / d) * transpose(cofactor(m));
 }
 
 KOKKOS_INLINE_FUNCTION Mat3 inverse(Mat3 const& m) { return inverse(m, det(m)); }

@@ -201,9 +201,18 @@ struct Material
             return;
         }
         double const G = elastic.G;
+        // s* = s + dt (2G dev(d) + w s - s w), with w s - s w = M + M^T, M = w s (s symmetric, w
+        // skew): one product, and s* symmetric by construction (its upper triangle mirrored).
         Mat3 const s = deviator(sigmaOld);
-        Mat3 const rate = 2.0 * G * deviator(d) + (w * s - s * w);
-        Mat3 sNew = symmetricPart(s + dt * rate);
+        Mat3 const dd = deviator(d);
+        Mat3 const M = w * s;
+        Mat3 sNew;
+        for (int a = 0; a < 3; ++a)
+            for (int b = a; b < 3; ++b)
+            {
+                sNew(a, b) = s(a, b) + dt * (2.0 * G * dd(a, b) + (M(a, b) + M(b, a)));
+                sNew(b, a) = sNew(a, b);
+            }
 
         double dEpsP = 0.0;
         double sigmaY = 0.0;

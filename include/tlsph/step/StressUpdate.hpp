@@ -31,13 +31,13 @@ struct ParticleStress
     {
     }
 
-    // Updates particle i over dt. `updated`: Fd holds L itself and the forces use sigma.
-    // Returns whether the new stress is finite; `newlyFailed` is set when the particle failed now.
-    KOKKOS_INLINE_FUNCTION bool operator()(int i, Mat3 const& Fo, Mat3 const& Fn, Mat3 const& Fd, bool updated,
-                                           double dt, bool& newlyFailed) const
+    // Updates particle i over dt; J = det(Fn). `updated`: Fd holds L itself and the forces use
+    // sigma. Returns whether the new stress is finite; `newlyFailed` is set when the particle
+    // failed now.
+    KOKKOS_INLINE_FUNCTION bool operator()(int i, Mat3 const& Fo, Mat3 const& Fn, double J, Mat3 const& Fd,
+                                           bool updated, double dt, bool& newlyFailed) const
     {
         BodyModel const& model = bodies(body(i));
-        double const J = det(Fn);
         Mat3 const L = updated ? Fd : Fd * inverse(0.5 * (Fo + Fn));
         Mat3 const d = symmetricPart(L);
         Mat3 const w = skewPart(L);
@@ -90,7 +90,7 @@ struct ParticleStress
         }
         else
         {
-            Pn = J * (eff * transpose(inverse(Fn)));
+            Pn = eff * cofactor(Fn); // J sigma F^-T
             de = 0.5 * dt / r0 * ddot(loadTensor(P, i) + Pn, Fd);
         }
         energy(i) += de;
@@ -127,7 +127,7 @@ KOKKOS_INLINE_FUNCTION void finishParticleStep(int i, Mat3 const& Fo, Mat3 const
         return;
     }
     bool failedNow = false;
-    if (!stress(i, Fo, Fn, rate, updated, dt, failedNow))
+    if (!stress(i, Fo, Fn, J, rate, updated, dt, failedNow))
         flags.report(i, StepFlags<MemorySpace>::NotFinite);
     if (failedNow)
         flags.failedNow();
