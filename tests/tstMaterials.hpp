@@ -530,6 +530,61 @@ TEST(TLSPH_SUITE(Materials), JohnsonCookFlowStressEqualsFormula)
                 1.0e-13 * (A + B)); // below room temperature: no strengthening
 }
 
+// The Johnson-Cook return map against a plain bisection of its consistency condition
+//   q_trial - 3G x - sigma_y(eps_p + x, x / dt, T) = 0
+// (300 halvings: to the last bit), from each kind of start the solver gives it: the last
+// step's increment as a guess close to the root, a guess far off, no guess; and a trial stress
+// between A theta and the flow stress at zero increment, with a guess > 0 (a particle that
+// unloads after plastic flow), which must stay elastic and leave the deviator alone.
+TEST(TLSPH_SUITE(Materials), JohnsonCookReturnMapSolvesTheConsistencyCondition)
+{
+    Material const mat = namedMaterial("ofhc_copper");
+    auto const& jc = mat.johnsonCook;
+    double const G = mat.shearModulus(), dt = 2.0e-8;
+    auto bisect = [&](double q, double epsP, double T)
+    {
+        double lo = 0.0, hi = (q - jc.A * jc.thermalFactor(T)) / (3.0 * G);
+        for (int k = 0; k < 300; ++k)
+        {
+            double const x = 0.5 * (lo + hi);
+            (q - 3.0 * G * x - jc.flowStress(epsP + x, x / dt, T) > 0.0 ? lo : hi) = x;
+        }
+        return 0.5 * (lo + hi);
+    };
+    // (q_trial [Pa], eps_p, T [K]): yielding states, fresh and hardened, cold and hot.
+    std::vector<std::array<double, 3>> states = {
+        {300e6, 0.0, 300.0}, {420e6, 0.2, 350.0}, {650e6, 1.0, 600.0}, {200e6, 0.05, 900.0}};
+    for (auto const& st : states)
+    {
+        double const q = st[0], epsP = st[1], T = st[2];
+        double const xRef = bisect(q, epsP, T);
+        ASSERT_GT(xRef, 0.0);
+        for (double guess : {0.0, 0.97 * xRef, 1.0001 * xRef, 40.0 * xRef})
+        {
+            Mat3 s = deviator(diag(-q * 2.0 / 3.0, q / 3.0, q / 3.0)); // von Mises q
+            double sigmaY = 0.0;
+            double const x = jc.returnMap(s, G, epsP, T, dt, guess, sigmaY);
+            EXPECT_NEAR(x, xRef, 1.0e-12 * xRef) << "q " << q << " guess " << guess;
+            double const sy = jc.flowStress(epsP + x, x / dt, T);
+            EXPECT_NEAR(sigmaY, sy, 1.0e-12 * sy) << "q " << q << " guess " << guess;
+            EXPECT_NEAR(vonMisesHost(s), sigmaY, 1.0e-12 * sy);
+        }
+    }
+    // Elastic although a guess > 0 is given: A theta < q_trial < sigma_y(eps_p, 0, T).
+    double const epsP = 0.3, T = 300.0;
+    double const sy0 = jc.flowStress(epsP, 0.0, T);
+    double const q = 0.5 * (jc.A + sy0);
+    ASSERT_GT(q, jc.A);
+    Mat3 s = deviator(diag(-q * 2.0 / 3.0, q / 3.0, q / 3.0));
+    Mat3 const sIn = s;
+    double sigmaY = -1.0;
+    EXPECT_EQ(jc.returnMap(s, G, epsP, T, dt, 1.0e-4, sigmaY), 0.0);
+    EXPECT_EQ(sigmaY, 0.0);
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+            EXPECT_EQ(s(a, b), sIn(a, b));
+}
+
 // Uniaxial strain compression of OFHC copper at 1e4/s to eps 0.5: every step satisfies the
 // JC consistency condition q_trial - 3G d eps_p = sigma_y(eps_p, d eps_p/dt, T_start) and the
 // temperature rise equals beta * sum sigma_eq d eps_p / (rho c_v), both evaluated from the

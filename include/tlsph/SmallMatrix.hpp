@@ -68,6 +68,20 @@ KOKKOS_INLINE_FUNCTION Mat3 operator*(Mat3 const& x, Mat3 const& y)
     return r;
 }
 
+// w s for a skew w (w(a, a) = 0, w(b, a) = -w(a, b); its upper triangle is read): the product
+// without the zero diagonal's terms.
+KOKKOS_INLINE_FUNCTION Mat3 spinProduct(Mat3 const& w, Mat3 const& s)
+{
+    Mat3 r;
+    for (int j = 0; j < 3; ++j)
+    {
+        r(0, j) = w(0, 1) * s(1, j) + w(0, 2) * s(2, j);
+        r(1, j) = -w(0, 1) * s(0, j) + w(1, 2) * s(2, j);
+        r(2, j) = -w(0, 2) * s(0, j) - w(1, 2) * s(1, j);
+    }
+    return r;
+}
+
 KOKKOS_INLINE_FUNCTION Vec3 operator*(Mat3 const& x, Vec3 const& y)
 {
     Vec3 r;

@@ -12,9 +12,10 @@
 //   f(x) = q_trial - 3 G x - sigma_y(eps_p + x, x / dt, T) = 0,   x = d eps_p,
 // (backward Euler in eps_p and its rate, temperature held at its start-of-step value) with a
 // bracketed Newton iteration. f is strictly decreasing for B, C >= 0, f(0) > 0 on yield and
-// f((q_trial - sigma_y(eps_p, 0, T)) / 3G) <= 0, so the root is bracketed and unique. The
-// iteration starts from the caller's guess where it lies inside the bracket (the last step's
-// increment: the plastic rate changes little from step to step), else from the upper end.
+// f((q_trial - A theta) / 3G) <= 0 (theta the thermal factor), so the root is bracketed and
+// unique. The iteration starts from the caller's guess where it lies inside the bracket (the last
+// step's increment: the plastic rate changes little from step to step), else from the upper end
+// (q_trial - sigma_y(eps_p, 0, T)) / 3G.
 #include <tlsph/materials/J2.hpp>
 
 namespace tlsph
@@ -69,6 +70,13 @@ struct JohnsonCookStrength
     // s: trial deviator in, returned deviator out. Returns d eps_p; sigmaY receives the flow
     // stress at the end of the step (the radius the deviator was returned to; 0 when the step
     // is elastic). guess: a first d eps_p to try (ignored outside the bracket).
+    //
+    // The bracket starts as [0, (q - A theta) / 3G]: sigma_y >= A theta for any x >= 0 (B, C >= 0),
+    // so f <= 0 at its upper end without evaluating the hardening's pow. Whether the step yields
+    // at all (f(0) > 0, the flow stress at zero increment) is only evaluated when no iterate has
+    // shown f > 0 yet. The iteration stops on |f| <= 1e-14 q, or when a Newton step is below
+    // 1e-10 of the iterate: its end point and the linearised flow stress sy + dsy dx then satisfy
+    // q - 3G x - sy = 0 exactly in the linear model, 1e-20 of sy from the curve.
     KOKKOS_INLINE_FUNCTION double returnMap(Mat3& s, double G, double epsP, double T, double dt, double guess,
                                             double& sigmaY) const
     {
@@ -77,19 +85,25 @@ struct JohnsonCookStrength
         sigmaY = 0.0;
         if (q <= A * theta)
             return 0.0; // below the initial yield stress: elastic without the hardening's pow
-        double const sy0 = hardening(epsP) * theta; // rate factor 1 at zero plastic rate
-        if (q <= sy0)
-            return 0.0;
         if (theta <= 0.0)
         { // molten: no strength
-            sigmaY = 0.0;
             s = 0.0 * s;
             return q / (3.0 * G);
         }
         double const invDt = dt > 0.0 ? 1.0 / dt : 0.0;
         double lo = 0.0;
-        double hi = (q - sy0) / (3.0 * G);
-        double x = guess > lo && guess < hi ? guess : hi;
+        double hi = (q - A * theta) / (3.0 * G);
+        bool yields = false; // f(0) > 0 shown
+        double x = guess;
+        if (!(guess > lo && guess < hi))
+        {
+            double const sy0 = hardening(epsP) * theta; // rate factor 1 at zero plastic rate
+            if (q <= sy0)
+                return 0.0;
+            yields = true;
+            hi = (q - sy0) / (3.0 * G);
+            x = hi;
+        }
         double dxOld = hi - lo;
         double dx = dxOld;
         double sy = 0.0;
@@ -103,9 +117,20 @@ struct JohnsonCookStrength
             sy = h * r * theta;
             double const f = q - 3.0 * G * x - sy;
             if (f > 0.0)
+            {
                 lo = x;
+                yields = true;
+            }
             else
+            {
                 hi = x;
+                if (!yields)
+                {
+                    if (q <= hardening(epsP) * theta)
+                        return 0.0; // f(0) <= 0: elastic
+                    yields = true;
+                }
+            }
             if (math::fabs(f) <= 1.0e-14 * q || hi - lo <= 1.0e-15 * hi)
             {
                 syAtX = true;
@@ -132,6 +157,12 @@ struct JohnsonCookStrength
             {
                 dx = xNewton - x;
                 x = xNewton;
+                if (math::fabs(dx) <= 1.0e-10 * x)
+                {
+                    sy += dsy * dx; // the linearised flow stress at the Newton end point
+                    syAtX = true;
+                    break;
+                }
             }
             if (math::fabs(dx) <= 1.0e-16 * hi)
                 break;

@@ -150,7 +150,10 @@ struct Material
             linearEos.derivatives(mu, energy, dpdmu, dpdE);
             break;
         }
-        return rhoRatio * dpdmu + pressure(rhoRatio, energy) * dpdE / rhoRatio;
+        double k = rhoRatio * dpdmu;
+        if (dpdE != 0.0) // the linear EOS has none: no second pressure and division
+            k += pressure(rhoRatio, energy) * dpdE / rhoRatio;
+        return k;
     }
 
     // Sound speed for the time step, c = sqrt((K + 4G/3) / rho), rho = rho0 rhoRatio, with
@@ -205,7 +208,7 @@ struct Material
         // skew): one product, and s* symmetric by construction (its upper triangle mirrored).
         Mat3 const s = deviator(sigmaOld);
         Mat3 const dd = deviator(d);
-        Mat3 const M = w * s;
+        Mat3 const M = spinProduct(w, s);
         Mat3 sNew;
         for (int a = 0; a < 3; ++a)
             for (int b = a; b < 3; ++b)
