@@ -73,10 +73,12 @@ struct JohnsonCookStrength
     //
     // The bracket starts as [0, (q - A theta) / 3G]: sigma_y >= A theta for any x >= 0 (B, C >= 0),
     // so f <= 0 at its upper end without evaluating the hardening's pow. Whether the step yields
-    // at all (f(0) > 0, the flow stress at zero increment) is only evaluated when no iterate has
-    // shown f > 0 yet. The iteration stops on |f| <= 1e-14 q, or when a Newton step is below
-    // 1e-10 of the iterate: its end point and the linearised flow stress sy + dsy dx then satisfy
-    // q - 3G x - sy = 0 exactly in the linear model, 1e-20 of sy from the curve.
+    // at all (f(0) > 0, the flow stress at zero increment) is only evaluated when two iterates
+    // have shown f <= 0 and none f > 0. The iteration stops on |f| <= 1e-14 q, or when a Newton
+    // step dx is below 1e-7 of the iterate: its end point and the linearised flow stress
+    // sy + dsy dx then satisfy q - 3G x - sy = 0 in the linear model, and the curve is within
+    // |sigma_y''| dx^2 / 2 of it: about C sy (dx / x)^2 / 2 (the rate term's curvature
+    // C sy / x^2 dominates), 1e-16 of sy, below the |f| tolerance.
     KOKKOS_INLINE_FUNCTION double returnMap(Mat3& s, double G, double epsP, double T, double dt, double guess,
                                             double& sigmaY) const
     {
@@ -94,6 +96,7 @@ struct JohnsonCookStrength
         double lo = 0.0;
         double hi = (q - A * theta) / (3.0 * G);
         bool yields = false; // f(0) > 0 shown
+        int nonPositive = 0; // iterates with f <= 0 while yields is false
         double x = guess;
         if (!(guess > lo && guess < hi))
         {
@@ -124,7 +127,10 @@ struct JohnsonCookStrength
             else
             {
                 hi = x;
-                if (!yields)
+                // A guess past the root gives f <= 0, and the Newton step from it lands left of the
+                // root (f is convex, f'' = -sigma_y'' >= 0): a second f <= 0 without a positive one
+                // is the first sign of an elastic step.
+                if (!yields && ++nonPositive == 2)
                 {
                     if (q <= hardening(epsP) * theta)
                         return 0.0; // f(0) <= 0: elastic
@@ -157,7 +163,7 @@ struct JohnsonCookStrength
             {
                 dx = xNewton - x;
                 x = xNewton;
-                if (math::fabs(dx) <= 1.0e-10 * x)
+                if (math::fabs(dx) <= 1.0e-7 * x)
                 {
                     sy += dsy * dx; // the linearised flow stress at the Newton end point
                     syAtX = true;
