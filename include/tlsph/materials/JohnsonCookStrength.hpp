@@ -128,8 +128,10 @@ struct JohnsonCookStrength
             {
                 hi = x;
                 // A guess past the root gives f <= 0, and the Newton step from it lands left of the
-                // root (f is convex, f'' = -sigma_y'' >= 0): a second f <= 0 without a positive one
-                // is the first sign of an elastic step.
+                // root where f is convex (f'' = -sigma_y'' >= 0: hardening and rate terms concave,
+                // away from the rate factor's kink at epsdot0): a second f <= 0 without a positive
+                // one is the first sign of an elastic step. Where f is not convex the test may run
+                // when it was not needed (one pow more); the bracket holds either way.
                 if (!yields && ++nonPositive == 2)
                 {
                     if (q <= hardening(epsP) * theta)
