@@ -349,7 +349,7 @@ TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedKernelsGiveTheSameMotion)
 // A plate (2D) or slab (3D) pulled apart by a velocity field while its pairs break (critical
 // stretch 0.01), next to the mirror plane y = 0, with hourglass control: the two tests below.
 Solver<MemSpace> breakingPlate(int dim, PairGradientSource source, CorrectionAfterBreak afterBreak,
-                               double softeningOnset, int sliceWidth)
+                               double softeningOnset, int sliceWidth, bool packedPairSums = true)
 {
     double const dx = 0.1;
     ParticleBuilder pb(dim);
@@ -369,6 +369,7 @@ Solver<MemSpace> breakingPlate(int dim, PairGradientSource source, CorrectionAft
     s.symmetryPlanes = {{1, 0.0}};
     s.pairGradient = source;
     s.pairSliceWidth = sliceWidth;
+    s.packedPairSums = packedPairSums;
     return Solver<MemSpace>(pb.build<MemSpace>(), {body}, s);
 }
 
@@ -415,13 +416,15 @@ TEST(TLSPH_SUITE(SolverPatch), SlicedAndCompressedRowsGiveTheSameBits)
     // sliced solver halfway: the saved broken pairs are in row order, so they restore on any layout.
     // Both ways a row handles a break: recomputed rows, and cohesive pairs (reference rows, pairs
     // softening over a stretch range: their integrity phi is per pair slot too).
+    // The compressed rows run the scalar loops here (packedPairSums off): the packed ones sum in
+    // another order (the next test).
     for (int dim : {2, 3})
         for (auto const source : sources)
             for (auto const afterBreak : {CorrectionAfterBreak::Recomputed, CorrectionAfterBreak::Reference})
         {
             SCOPED_TRACE(std::to_string(dim) + "D, " + (source == PairGradientSource::Stored ? "stored" : "recomputed") +
                          (afterBreak == CorrectionAfterBreak::Reference ? ", cohesive" : ", recomputed rows"));
-            auto make = [&](int width) { return breakingPlate(dim, source, afterBreak, 0.5, width); };
+            auto make = [&](int width) { return breakingPlate(dim, source, afterBreak, 0.5, width, false); };
             auto fields = [](Solver<MemSpace> const& solver)
             {
                 std::vector<double> out;
@@ -480,5 +483,49 @@ TEST(TLSPH_SUITE(SolverPatch), SlicedAndCompressedRowsGiveTheSameBits)
             EXPECT_EQ(restarted.brokenPairs(), broken);
             EXPECT_EQ(fields(restarted), expected) << "restarted on width 32";
         }
+}
+
+TEST(TLSPH_SUITE(SolverPatch), PackedPairLoopsAgreeWithTheScalarLoops)
+{
+    // The host's packed pair loops (tlsph/step/PackedPairSums.hpp: the kinematics' and the
+    // variational force's sums on 4-wide vectors over a per-particle block) against the scalar
+    // loops, on the 3D slab of the test above: hourglass control, a mirror plane, pairs breaking
+    // during the run and their rows recomputed (the refactored Q_J reach the blocks). The same
+    // pairs in the same order, contracted into multiply-adds where the compiler chooses: the runs
+    // agree to round-off (measured with GCC 12: 1.3e-13 of the scale in v, 3e-13 in sigma after
+    // 120 steps), and the same pairs break.
+    auto packed = breakingPlate(3, PairGradientSource::Stored, CorrectionAfterBreak::Recomputed, 0.5, 1, true);
+    if (!packed.packedPairLoops())
+        GTEST_SKIP() << "no packed pair loops in this build (a GPU memory space, or no vector extensions)";
+    auto scalar = breakingPlate(3, PairGradientSource::Stored, CorrectionAfterBreak::Recomputed, 0.5, 1, false);
+    ASSERT_FALSE(scalar.packedPairLoops());
+    int const steps = 120;
+    ASSERT_TRUE(packed.run(1.0, steps).ok());
+    ASSERT_TRUE(scalar.run(1.0, steps).ok());
+    EXPECT_GT(scalar.brokenPairs(), 20);
+    EXPECT_EQ(packed.brokenPairs(), scalar.brokenPairs());
+    std::vector<double> v[2], sig[2];
+    for (int k = 0; k < 2; ++k)
+    {
+        auto const& solver = k == 0 ? packed : scalar;
+        auto vh = host(solver.particles().v);
+        auto sh = host(solver.particles().sigma);
+        for (int i = 0; i < solver.particles().numOwned; ++i)
+            for (int a = 0; a < 3; ++a)
+            {
+                v[k].push_back(vh(i, a));
+                for (int b = 0; b < 3; ++b)
+                    sig[k].push_back(sh(i, a, b));
+            }
+    }
+    auto const [dv, vScale] = largestDifference(v[0], v[1]);
+    auto const [ds, sScale] = largestDifference(sig[0], sig[1]);
+    ASSERT_GT(vScale, 0.1) << "the slab moves";
+    // Round-off over 120 steps of a breaking slab: the tolerance of the stored / recomputed test.
+    EXPECT_LE(dv, 1e-10 * vScale);
+    EXPECT_LE(ds, 1e-10 * sScale);
+    std::printf("[packed pair loops] 3D slab, %ld broken pairs: packed vs scalar |dv| %.1e of %.2f m/s, |dsigma| "
+                "%.1e of %.2e Pa\n",
+                packed.brokenPairs(), dv, vScale, ds, sScale);
 }
 } // namespace

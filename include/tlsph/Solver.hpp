@@ -66,6 +66,10 @@ struct SolverSettings
     // many (1: compressed rows). 0: automatic, 1 on the host (a thread walks a row; the CSR
     // layout streams it), 32 on a GPU (a warp reads its rows' k-th pairs in one transaction).
     int pairSliceWidth = 0;
+    // The variational force's pair sums four pairs at a time on the host (3D, stored kernel,
+    // compressed rows: tlsph/step/PackedPairSums.hpp). The same sums in another order: false
+    // gives the scalar loop, whose runs match the sliced layout's bit for bit.
+    bool packedPairSums = true;
     // Fenced timings of each phase in timers() (off: the step never waits for a phase).
     bool timePhases = false;
 };
@@ -165,6 +169,8 @@ class Solver
     // Bytes of every view the solver holds: particle fields (ghosts included), the reference
     // pairs and gradients, the solver's own state, the mirror map and the contact.
     double allocatedBytes() const;
+    // Whether the host's packed pair loops run (tlsph/step/PackedPairSums.hpp, settings().packedPairSums).
+    bool packedPairLoops() const { return neighbourBlocks_.extent(0) > 0; }
 
     SolverCounters counters() const;
     // Restart: the particle fields are restored by the caller (same particle order), then this,
@@ -261,6 +267,7 @@ class Solver
     void withKernels(Function&& f) const; // f(Gradient) for this problem's dimension and source
     Axisymmetry axisymmetry() const; // what the 2D kernels read of it (off unless axisymmetric)
     int pairSliceWidth() const;      // the reference list's slice width (settings, or automatic)
+    bool packedForce() const;        // whether the force takes the packed pair sums (neighbourBlocks_)
     StepStatus problemStatus(int key, StepStatus status) const;
     void fillHostDetails(StepStatus& status) const;
     // Many ranks: the halo's rows of what the next kernel reads, after the drift (motion) and
@@ -309,6 +316,9 @@ class Solver
     // Q_I = P_I A_I^T, r_I = P_I c_I of the last stress (tlsph/PairGradient.hpp).
     Kokkos::View<double* [3][3], MemorySpace> rowA_, stressQ_;
     Kokkos::View<double* [3], MemorySpace> rowC_, stressR_;
+    // The force's neighbour blocks (Q, x, X, F per particle, ghosts included), where it takes the
+    // packed pair sums (packedForce()); empty otherwise.
+    Kokkos::View<double*, MemorySpace> neighbourBlocks_;
     bool shepardTerm_ = false;
     StepFlags<MemorySpace> flags_;
     mutable int timeStepParticle_ = -1; // the particle that set the last CFL step

@@ -16,7 +16,7 @@ double Solver<MemorySpace>::allocatedBytes() const
     total += b(list_.offsets) + b(list_.indices) + b(list_.lengths) + b(reverse_) + b(pairSlope_) + b(pairValue_) +
              b(hourglassWeight_);
     total += b(grad_.g) + b(grad_.w) + b(grad_.shepard) + b(grad_.gradShepard) + b(grad_.B) + b(grad_.status);
-    total += b(rowA_) + b(rowC_) + b(stressQ_) + b(stressR_) + b(gradientOptions_) + b(bodies_);
+    total += b(rowA_) + b(rowC_) + b(stressQ_) + b(stressR_) + b(neighbourBlocks_) + b(gradientOptions_) + b(bodies_);
     total += b(hourglassForce_) + b(hourglassWork_) + b(externalWork_) + b(radius_) + b(rowLostPair_);
     total += b(flags_.values) + b(brokenCount_) + b(pairIntegrity_) + b(pairIntegrityChange_) + b(fractureWork_) +
              b(rowIntegrityChanged_);

@@ -400,6 +400,9 @@ void Solver<MemorySpace>::updateRowsThatLostPairs()
 {
     // Rows marked RowRecorrected get new C_I, B_I, A_I, c_I from their remaining reference pairs;
     // the others return at once. Nothing is copied to the host.
+    if (grad_.B.extent(0) == 0) // released at setup: no body of this case breaks pairs
+        throw std::runtime_error("tlsph::Solver: pairs are broken, but no body of this case has a failure "
+                                 "model, a pair failure criterion or a pre-crack that breaks them");
     recomputeGradientRows(false, p_.X, p_.volume0);
     updatePairDamage();
     if (stressQ_.extent(0) > 0)

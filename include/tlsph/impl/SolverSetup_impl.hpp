@@ -5,6 +5,7 @@
 // and gradient source (withKernels).
 #include <tlsph/Solver.hpp>
 #include <tlsph/impl/PhaseTimer.hpp>
+#include <tlsph/step/PackedPairSums.hpp>
 
 #include <algorithm>
 #include <stdexcept>
@@ -216,6 +217,12 @@ void Solver<MemorySpace>::setup()
         anyCohesive_ = anyCohesive_ || b.pairFailure.cohesive();
     applyPreCracks();
     setupPairIntegrity();
+    neighbourBlocks_ = Kokkos::View<double*, MemorySpace>();
+    if (packedForce())
+        neighbourBlocks_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc("tlsph::Solver::neighbourBlocks",
+                                                                                 Kokkos::WithoutInitializing),
+                                                              std::size_t(NeighbourBlock::size) * p_.numTotal() +
+                                                                  NeighbourBlock::padding);
     reverse_ = Kokkos::View<PairIndex*, MemorySpace>(); // nothing needs the reverse pairs after the pre-cracks
 
     auto const [count, first] = countSingular(space, grad_, p_.numOwned); // each particle once over the ranks
@@ -234,6 +241,16 @@ void Solver<MemorySpace>::setup()
         throw std::runtime_error("tlsph::Solver: the correction matrix of " + std::to_string(singular) +
                                  " particle(s) is singular (too few or coplanar neighbours), first: " + where +
                                  "; use more particles across the body or a larger smoothing length");
+    }
+    // S_I, grad S_I and B_I are read again only where rows are recorrected (pairs that break,
+    // updated Lagrangian rebuilds): elsewhere the step reads their factors A_I, c_I alone
+    // (tlsph/PairGradient.hpp), and the rows' memory goes.
+    if (!anyUpdatedLagrangian_ && !anyPairFailure_ && !anyFailureModel_ && settings_.preCracks.empty())
+    {
+        grad_.shepard = decltype(grad_.shepard)();
+        grad_.gradShepard = decltype(grad_.gradShepard)();
+        grad_.B = decltype(grad_.B)();
+        grad_.status = decltype(grad_.status)();
     }
     contact_ = Contact<MemorySpace>(p_, bodiesHost_, settings_.contact, dim); // contact between bodies
     if (settings_.axisymmetric && (contact_.active() || settings_.bodyForce[0] != 0.0))
@@ -381,6 +398,23 @@ int Solver<MemorySpace>::pairSliceWidth() const
     if (settings_.pairSliceWidth > 0)
         return settings_.pairSliceWidth;
     return Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename MemorySpace::memory_space>::accessible ? 1 : 32;
+}
+
+// The packed pair sums (tlsph/step/PackedPairSums.hpp) serve the host's compressed rows of a 3D
+// total Lagrangian problem with the stored kernel, some variational body and no cohesive pairs.
+template <class MemorySpace>
+bool Solver<MemorySpace>::packedForce() const
+{
+#ifdef TLSPH_PACKED_PAIR_SUMS
+    bool variational = false;
+    for (auto const& b : bodiesHost_)
+        variational = variational || b.momentum == MomentumForm::Variational;
+    return settings_.packedPairSums && variational && settings_.dim == 3 && !settings_.axisymmetric &&
+           !anyUpdatedLagrangian_ && !anyCohesive_ && settings_.pairGradient == PairGradientSource::Stored &&
+           list_.width == 1 && std::is_same<typename MemorySpace::memory_space, Kokkos::HostSpace>::value;
+#else
+    return false;
+#endif
 }
 
 template <class MemorySpace>

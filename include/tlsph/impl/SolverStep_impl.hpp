@@ -105,6 +105,12 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt)
                 k.r = stressR_;
                 k.axisymmetry = axisymmetry();
                 k.dt = dt;
+                if constexpr (decltype(k)::packable)
+                    if (neighbourBlocks_.extent(0) > 0)
+                    {
+                        packKinematicsBlocks(execution_space(), p_.numTotal(), p_.X, p_.u, p_.v, neighbourBlocks_);
+                        k.neighbourBlocks = neighbourBlocks_.data();
+                    }
                 if constexpr (decltype(cohesiveTag)::value)
                 {
                     k.phi = pairIntegrity_;
@@ -230,6 +236,13 @@ std::pair<Kokkos::MinLoc<double, int>::value_type, int> Solver<MemorySpace>::for
                 f.axisymmetry = axisymmetry();
                 f.anyHourglass = anyHourglass_;
                 f.phi = pairIntegrity_;
+                if constexpr (decltype(f)::packable)
+                    if (neighbourBlocks_.extent(0) > 0)
+                    {
+                        packNeighbourBlocks(execution_space(), p_.numTotal(), stressQ_, p_.x, p_.X, p_.F,
+                                            anyHourglass_, neighbourBlocks_);
+                        f.neighbourBlocks = neighbourBlocks_.data();
+                    }
                 launch(f, std::integral_constant<int, Dim>());
             };
             auto launchCohesive = [&](auto axisymmetricTag)

@@ -22,10 +22,13 @@
 #include <tlsph/PairGradient.hpp>
 #include <tlsph/step/Axisymmetric.hpp>
 #include <tlsph/step/DenseRows.hpp>
+#include <tlsph/step/PackedPairSums.hpp>
 #include <tlsph/step/StepFlags.hpp>
 #include <tlsph/step/StressUpdate.hpp>
 
 #include <Kokkos_Core.hpp>
+
+#include <type_traits>
 
 namespace tlsph
 {
@@ -50,6 +53,11 @@ struct KinematicsStress
     DenseScalars<int const> rowChanged;
     DenseScalars<double> fractureWork;
     DenseScalars<double const> mass, rho0;
+    // Host, compressed rows, stored kernel, 3D: the kinematics' blocks for the packed pair sums
+    // (tlsph/step/PackedPairSums.hpp); null: the scalar loop.
+    double const* neighbourBlocks = nullptr;
+
+    static constexpr bool packable = Dim == 3 && !Cohesive && std::is_same<Gradient, StoredKernel<3, MemorySpace>>::value;
 
     // The pair weights: phi^n+1 for F, phi_mid for the velocity rate, and dphi / dt for the phi
     // rate (0 with dt = 0: no history). A broken pair (index -1 - J) counts in the step its phi
@@ -97,7 +105,16 @@ struct KinematicsStress
         // Sums with the raw kernel gradient, the row's correction applied once after the loop.
         double H[Dim][Dim] = {}, Hd[Dim][Dim] = {}, hw[Dim] = {}, hwd[Dim] = {};
         double Hr[Dim][Dim] = {}, hwr[Dim] = {};
-        for (PairIndex p = rows.begin(i); p < end; p += stride)
+        bool packed = false;
+#ifdef TLSPH_PACKED_PAIR_SUMS
+        if constexpr (packable)
+            if (neighbourBlocks != nullptr)
+            {
+                packedKinematicsSums(i, rows.begin(i), end, indices.data, grad.slope.data, neighbourBlocks, H, Hd);
+                packed = true;
+            }
+#endif
+        for (PairIndex p = rows.begin(i); p < end && !packed; p += stride)
         {
             int j = indices(p);
             double wF, wV, wR;

@@ -19,8 +19,11 @@
 #include <tlsph/PairGradient.hpp>
 #include <tlsph/step/Axisymmetric.hpp>
 #include <tlsph/step/DenseRows.hpp>
+#include <tlsph/step/PackedPairSums.hpp>
 
 #include <Kokkos_Core.hpp>
+
+#include <type_traits>
 
 namespace tlsph
 {
@@ -71,6 +74,14 @@ struct TotalLagrangianForce
     Axisymmetry axisymmetry;
     bool anyHourglass = false;
     DenseScalars<double const> phi; // Cohesive: the pairs' integrity
+    // Host, compressed rows, stored kernel, 3D: the neighbours' blocks for the packed pair sums
+    // (tlsph/step/PackedPairSums.hpp); null: the scalar loop.
+    double const* neighbourBlocks = nullptr;
+
+    // Whether this instantiation can take the packed pair sums (the solver sets neighbourBlocks
+    // only where it can).
+    static constexpr bool packable =
+        Dim == 3 && !Axisymmetric && !Cohesive && std::is_same<Gradient, StoredKernel<3, MemorySpace>>::value;
 
     // The stress the pair sums carry: P_J, or R_J P_J for axisymmetric bodies.
     KOKKOS_INLINE_FUNCTION double flux(int j, int c, int b) const
@@ -88,6 +99,18 @@ struct TotalLagrangianForce
                                          double const (&Fi)[Dim][Dim], double const (&xi)[Dim], double hgScale,
                                          double (&f)[Dim], double (&gsum)[Dim], double (&fhg)[Dim]) const
     {
+#ifdef TLSPH_PACKED_PAIR_SUMS
+        if constexpr (Variational && packable)
+            if (neighbourBlocks != nullptr)
+            {
+                packedPairSums<Hourglass>(i, rows.begin(i), rows.end(i), indices.data, grad.slope.data,
+                                          grad.hgWeight.data, neighbourBlocks, f, gsum, fhg);
+                if constexpr (Hourglass)
+                    for (int c = 0; c < Dim; ++c)
+                        fhg[c] *= hgScale;
+                return;
+            }
+#endif
         PairIndex const end = rows.end(i);
         int const stride = rows.stride();
         for (PairIndex p = rows.begin(i); p < end; p += stride)

@@ -1,0 +1,198 @@
+#pragma once
+// The total Lagrangian pair loops on a CPU with 4-wide vectors: the kinematics' sums
+// (tlsph/step/KinematicsStress.hpp) and the variational force's (tlsph/step/TotalLagrangianForce.hpp:
+// the factored form's f -= Q_J V_J gradW_IJ and gsum += V_J gradW_IJ, and the hourglass term),
+// with the stored kernel slope and hourglass weight (tlsph/PairGradient.hpp).
+//
+// The scalar loops on these problems are bound by their instruction count, not by memory: about
+// 110 instructions a pair in the force, half of them addressing and the scalar loads of Q_J, F_J,
+// x_J, X_J from four arrays. Here each particle's neighbour data sit in one block, packed once per
+// step with the 3 x 3 matrices stored by columns (Q^T, F^T), and a pair's work runs on the
+// components: a column of Q_J, F_J, or x_J, X_J, u_J, v_J is one 4-wide load (its fourth lane
+// reads the next value and is never used), so that Q_J gradW is three multiply-adds, the
+// kinematics' outer products (u_J - u_I) (outer) gradW one multiply-add per column. Pairs stay in
+// the scalar loop's order and every sum its operations: the results are the scalar loop's to
+// round-off (the same bits where the compiler contracts both alike; tests/tstSolverPatch.hpp
+// compares them). Measured against transposing four pairs' blocks (GROMACS' and LAMMPS-INTEL's
+// layout) and against gathers: perf/README.md, "packed pair loops".
+//
+// Written with the GCC / Clang vector extensions (no intrinsics): the compiler lowers them to AVX2
+// or wider where -march allows, to narrower vectors elsewhere. CUDA and HIP compilations, and
+// compilers without the extensions, keep the scalar loops (TLSPH_PACKED_PAIR_SUMS undefined).
+#include <tlsph/Types.hpp>
+#include <tlsph/step/DenseRows.hpp>
+
+#include <Kokkos_Core.hpp>
+
+#if (defined(__GNUC__) || defined(__clang__)) && !defined(__CUDACC__) && !defined(__HIPCC__) && !defined(__SYCL_DEVICE_ONLY__)
+#define TLSPH_PACKED_PAIR_SUMS 1
+#endif
+
+namespace tlsph
+{
+// A particle's block for the force: Q^T (Q by columns), x, X, F^T. The storage holds `padding`
+// values after the last block for the fourth lane of its last column.
+struct NeighbourBlock
+{
+    static constexpr int size = 24, Q = 0, x = 9, X = 12, F = 15, padding = 4;
+};
+
+// Fills the blocks of particles [0, count) (owned, halo and mirror ghosts: every index a row may
+// hold) from the arrays the step keeps; F only where some body has hourglass control.
+template <class ExecSpace, class MemorySpace>
+void packNeighbourBlocks(ExecSpace const& space, int count, DenseTensors<double const> Q, DenseVectors<double const> x,
+                         DenseVectors<double const> X, DenseTensors<double const> F, bool withF,
+                         Kokkos::View<double*, MemorySpace> const& blocks)
+{
+    double* const out = blocks.data();
+    Kokkos::parallel_for(
+        "tlsph::packNeighbourBlocks", Kokkos::RangePolicy<ExecSpace>(space, 0, count), KOKKOS_LAMBDA(int j) {
+            double* const b = out + PairIndex(NeighbourBlock::size) * j;
+            for (int c = 0; c < 9; ++c) // column b = c / 3, row a = c % 3
+            {
+                b[NeighbourBlock::Q + c] = Q(j, c % 3, c / 3);
+                b[NeighbourBlock::F + c] = withF ? F(j, c % 3, c / 3) : 0.0;
+            }
+            for (int c = 0; c < 3; ++c)
+            {
+                b[NeighbourBlock::x + c] = x(j, c);
+                b[NeighbourBlock::X + c] = X(j, c);
+            }
+        });
+}
+
+// The kinematics' blocks, in the same storage before the force's: X, u and v of a particle at
+// 0, 3 and 6 of its 9 values, as densely as the three arrays they come from (a pair loop over
+// wider blocks misses the cache more: measured). A 4-wide load at u or v reads one value past
+// them (the next field or block, or the storage's padding): that lane is never used.
+struct KinematicsBlock
+{
+    static constexpr int size = 9, X = 0, u = 3, v = 6;
+};
+
+template <class ExecSpace, class MemorySpace>
+void packKinematicsBlocks(ExecSpace const& space, int count, DenseVectors<double const> X, DenseVectors<double const> u,
+                          DenseVectors<double const> v, Kokkos::View<double*, MemorySpace> const& blocks)
+{
+    double* const out = blocks.data();
+    Kokkos::parallel_for(
+        "tlsph::packKinematicsBlocks", Kokkos::RangePolicy<ExecSpace>(space, 0, count), KOKKOS_LAMBDA(int j) {
+            double* const b = out + PairIndex(KinematicsBlock::size) * j;
+            for (int c = 0; c < 3; ++c)
+            {
+                b[KinematicsBlock::X + c] = X(j, c);
+                b[KinematicsBlock::u + c] = u(j, c);
+                b[KinematicsBlock::v + c] = v(j, c);
+            }
+        });
+}
+
+#ifdef TLSPH_PACKED_PAIR_SUMS
+namespace Impl
+{
+typedef double Double4 __attribute__((vector_size(32)));
+
+inline double laneSum(Double4 v) { return (v[0] + v[1]) + (v[2] + v[3]); }
+} // namespace Impl
+
+// Row i's pairs [begin, end) (compressed rows) in the kinematics (tlsph/step/KinematicsStress.hpp):
+// H = sum_J (u_J - u_I) (outer) V_J gradW_IJ and Hd the same with v, from the kinematics' blocks.
+// Here the vector runs over the components, not the pairs: a pair's du and dv are one 4-wide load
+// and subtraction each, and each column b of H and Hd one multiply-add with V_J gradW_IJ,b. Every
+// sum keeps the scalar loop's order, so the results are its bits. Broken pairs (index < 0) and the
+// self pair contribute nothing.
+inline void packedKinematicsSums(int i, PairIndex begin, PairIndex end, LocalIndex const* indices,
+                                 double const* slope, double const* blocks, double (&H)[3][3], double (&Hd)[3][3])
+{
+    using Impl::Double4;
+    constexpr int B = KinematicsBlock::size;
+    double const* const own = blocks + PairIndex(B) * i;
+    double Xi[3];
+    Double4 ui, vi;
+    for (int a = 0; a < 3; ++a)
+        Xi[a] = own[KinematicsBlock::X + a];
+    __builtin_memcpy(&ui, own + KinematicsBlock::u, sizeof(Double4));
+    __builtin_memcpy(&vi, own + KinematicsBlock::v, sizeof(Double4));
+    Double4 h[3] = {}, hd[3] = {}; // column b of H and Hd in lanes 0-2
+    for (PairIndex p = begin; p < end; ++p)
+    {
+        int const j = indices[p];
+        if (j < 0 || j == i)
+            continue;
+        double const s = slope[p];
+        double const* const other = blocks + PairIndex(B) * j;
+        Double4 uj, vj;
+        __builtin_memcpy(&uj, other + KinematicsBlock::u, sizeof(Double4));
+        __builtin_memcpy(&vj, other + KinematicsBlock::v, sizeof(Double4));
+        Double4 const du = uj - ui, dv = vj - vi;
+        for (int b = 0; b < 3; ++b)
+        {
+            double const g = s * (other[KinematicsBlock::X + b] - Xi[b]);
+            h[b] += du * g;
+            hd[b] += dv * g;
+        }
+    }
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+        {
+            H[a][b] += h[b][a];
+            Hd[a][b] += hd[b][a];
+        }
+}
+
+// Row i's pairs [begin, end) (compressed rows) in the variational force: adds to f the sum
+// -Q_J V_J gradW_IJ, to gsum V_J gradW_IJ, and (Hourglass) to fhg the sum of V_J W_IJ / |X_IJ|^2
+// times the stretch (eps_I + eps_J) . x_IJ / |x_IJ|^2 times x_IJ, from the force's blocks. Broken
+// pairs (index < 0) and the self pair contribute nothing; coincident particles no hourglass force.
+template <bool Hourglass>
+inline void packedPairSums(int i, PairIndex begin, PairIndex end, LocalIndex const* indices, double const* slope,
+                           double const* hgWeight, double const* blocks, double (&f)[3], double (&gsum)[3],
+                           double (&fhg)[3])
+{
+    using Impl::Double4;
+    constexpr int B = NeighbourBlock::size;
+    auto load = [](double const* at)
+    {
+        Double4 v;
+        __builtin_memcpy(&v, at, sizeof(Double4));
+        return v;
+    };
+    double const* const own = blocks + PairIndex(B) * i;
+    Double4 const Xi = load(own + NeighbourBlock::X), xi = load(own + NeighbourBlock::x);
+    Double4 Fi[3]; // the columns of F_I
+    for (int b = 0; b < 3; ++b)
+        Fi[b] = load(own + NeighbourBlock::F + 3 * b);
+    Double4 fs = {}, gs = {}, hs = {};
+    for (PairIndex p = begin; p < end; ++p)
+    {
+        int const j = indices[p];
+        if (j < 0 || j == i)
+            continue;
+        double const* const other = blocks + PairIndex(B) * j;
+        Double4 const d = load(other + NeighbourBlock::X) - Xi;
+        Double4 const gw = slope[p] * d;
+        gs += gw;
+        fs -= load(other + NeighbourBlock::Q) * gw[0] + load(other + NeighbourBlock::Q + 3) * gw[1] +
+              load(other + NeighbourBlock::Q + 6) * gw[2];
+        if constexpr (Hourglass)
+        {
+            Double4 const xc = load(other + NeighbourBlock::x) - xi;
+            double const rc2 = xc[0] * xc[0] + xc[1] * xc[1] + xc[2] * xc[2];
+            if (rc2 <= 0.0)
+                continue;
+            Double4 eps = -2.0 * xc;
+            for (int b = 0; b < 3; ++b)
+                eps += (Fi[b] + load(other + NeighbourBlock::F + 3 * b)) * d[b];
+            double const delta = eps[0] * xc[0] + eps[1] * xc[1] + eps[2] * xc[2];
+            hs += (hgWeight[p] * (delta / rc2)) * xc;
+        }
+    }
+    for (int c = 0; c < 3; ++c)
+    {
+        f[c] += fs[c];
+        gsum[c] += gs[c];
+        fhg[c] += hs[c];
+    }
+}
+#endif
+} // namespace tlsph
