@@ -1,7 +1,8 @@
 // Perf harness: TL-SPH steps of a 3D elastic block as the particle count grows.
 //
-//   tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--contact]
-//              [--mesh-fill TRIANGLES,PARTICLES]
+//   tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--peer]
+//              [--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar]
+//              [--contact] [--mesh-fill TRIANGLES,PARTICLES]
 //   mpirun -np R tlsph_perf [--particles N[,N...]] ...   (the step on R ranks, one line per rank)
 //
 // --mesh-fill: the time to fill a closed triangle mesh (a UV sphere of about TRIANGLES
@@ -10,6 +11,9 @@
 // --contact: instead, the contact search frequency on a plate impact (a 16 x 16 x 4 steel flyer
 // at 200 m/s on a 26 x 26 x 6 aluminium target, 5080 particles, 3D): search every step against
 // a Verlet skin of 0.1, 0.25 and 0.5 dx, with the time per step of each part.
+//
+// --pair-loops scalar: the portable pair loops on the host too, for comparison with the packed
+// ones (tlsph/step/PackedPairSums.hpp), which the stored 3D step takes by default.
 //
 // For each N: a cubic lattice block of about N particles (spacing dx = 1 mm, h = 1.2 dx, cubic
 // spline, Method B correction, variational momentum), S time steps after one warm-up step.
@@ -91,7 +95,15 @@ struct PerfProblem
 };
 
 // A cubic lattice block of about `target` particles (spacing 1 mm, h = 1.2 dx).
-PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem problem, int sliceWidth)
+// How the pair loops run: the layout's slice width (0: automatic) and whether the host takes the
+// packed pair sums (tlsph/step/PackedPairSums.hpp) where they apply.
+struct PairLoops
+{
+    int sliceWidth = 0;
+    bool packed = true;
+};
+
+PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem problem, PairLoops loops)
 {
     PerfProblem out;
     int const m = std::max(2, int(std::lround(std::cbrt(double(target)))));
@@ -123,7 +135,8 @@ PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem p
     s.dim = 3;
     s.cfl = peer ? 0.1 : s.cfl;
     s.pairGradient = source;
-    s.pairSliceWidth = sliceWidth;
+    s.pairSliceWidth = loops.sliceWidth;
+    s.packedPairSums = loops.packed;
     return out;
 }
 
@@ -131,12 +144,12 @@ PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem p
 // Under mpirun: the block cut over the ranks (tlsph/RankParticles.hpp). Rank 0 prints the CSV line
 // of all particles (the slowest rank's time) and a line per rank: its particles and halo, its
 // particle-steps/s, the bytes it sends per step and its time in the halo exchanges.
-void runRanks(long target, int steps, tlsph::PairGradientSource source, Problem problem, int sliceWidth)
+void runRanks(long target, int steps, tlsph::PairGradientSource source, Problem problem, PairLoops loops)
 {
     int rank = 0, size = 1;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
-    auto const pr = perfProblem(target, source, problem, sliceWidth);
+    auto const pr = perfProblem(target, source, problem, loops);
     auto const part = tlsph::distributeParticles<MemSpace>(pr.pb.build<Kokkos::HostSpace>(), pr.settings, MPI_COMM_WORLD);
     tlsph::Solver<MemSpace> solver(part.particles, {pr.body}, pr.settings, part.halo);
     long const owned = solver.particles().numOwned;
@@ -190,9 +203,9 @@ void runRanks(long target, int steps, tlsph::PairGradientSource source, Problem 
 }
 #endif
 
-void runOne(long target, int steps, tlsph::PairGradientSource source, Problem problem, int sliceWidth)
+void runOne(long target, int steps, tlsph::PairGradientSource source, Problem problem, PairLoops loops)
 {
-    auto const pr = perfProblem(target, source, problem, sliceWidth);
+    auto const pr = perfProblem(target, source, problem, loops);
     auto const& pb = pr.pb;
     auto const& body = pr.body;
     auto const& s = pr.settings;
@@ -274,7 +287,8 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
                "force-kick {:.4f}\n",
                neighbourBuild, t1.kickDrift - t0.kickDrift, t1.kinematicsStress - t0.kinematicsStress,
                t1.forceKick - t0.forceKick);
-    fmt::print("#   memory {:.0f} bytes/particle; modelled traffic {:.2f} GB/s\n", mem / n, trafficGB / seconds);
+    fmt::print("#   memory {:.0f} bytes/particle; modelled traffic {:.2f} GB/s; pair loops {}\n", mem / n,
+               trafficGB / seconds, solver.packedPairLoops() ? "packed" : "scalar");
     fmt::print("#   neighbour search alone (cell list + CSR): {:.4f} s\n", searchTime);
     fmt::print("#   corrected gradient (C, B, g per pair): closed-form inverse {:.4f} s, KokkosBatched LU {:.4f} s; "
                "one step {:.4f} s\n",
@@ -407,7 +421,7 @@ int main(int argc, char* argv[])
     bool contact = false;
     std::vector<long> meshFill;
     auto source = tlsph::PairGradientSource::Automatic; // as the solver: stored on the host, recomputed on a GPU
-    int sliceWidth = 0; // automatic
+    PairLoops loops;
     auto problem = Problem::Elastic;
     for (int i = 1; i < argc; ++i)
     {
@@ -441,7 +455,17 @@ int main(int argc, char* argv[])
             source = g == "stored" ? tlsph::PairGradientSource::Stored : tlsph::PairGradientSource::Recomputed;
         }
         else if (a == "--slice-width")
-            sliceWidth = std::stoi(next());
+            loops.sliceWidth = std::stoi(next());
+        else if (a == "--pair-loops")
+        {
+            std::string const l = next();
+            if (l != "packed" && l != "scalar")
+            {
+                fmt::print(stderr, "tlsph_perf: --pair-loops is 'packed' or 'scalar', not '{}'\n", l);
+                return 2;
+            }
+            loops.packed = l == "packed";
+        }
         else if (a == "--mesh-fill")
         {
             auto const v = parseList(next());
@@ -450,7 +474,7 @@ int main(int argc, char* argv[])
         else if (a == "-h" || a == "--help")
         {
             fmt::print("usage: tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--peer] "
-                       "[--gradient stored|recomputed] [--slice-width C] [--contact] "
+                       "[--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar] [--contact] "
                        "[--mesh-fill TRIANGLES,PARTICLES]\n");
             return 0;
         }
@@ -485,7 +509,7 @@ int main(int argc, char* argv[])
                            "interactions_per_second\n",
                            worldSize);
             for (long n : sizes)
-                runRanks(n, steps, source, problem, sliceWidth);
+                runRanks(n, steps, source, problem, loops);
             Kokkos::finalize();
             return 0;
         }
@@ -493,7 +517,7 @@ int main(int argc, char* argv[])
         fmt::print("# triad bandwidth {:.1f} GB/s\n", triadBandwidth(20000000));
         fmt::print("particles,neighbours_per_particle,steps,seconds,particle_steps_per_second,interactions_per_second\n");
         for (long n : sizes)
-            runOne(n, steps, source, problem, sliceWidth);
+            runOne(n, steps, source, problem, loops);
     }
     Kokkos::finalize();
     return 0;

@@ -238,17 +238,23 @@ KOKKOS_INLINE_FUNCTION void factorStress(int i, StressView const& P, AView const
     }
 }
 
-// A_I and c_I of the factored form from the rows' B_I, S_I and grad S_I (above).
+// A_I and c_I of the factored form from the rows' B_I, S_I and grad S_I (above): of the rows that
+// `selected` marks with 1 (updateCorrectedGradient's selection) and of every particle past its
+// extent (ghosts, whose B_I was refreshed from their sources); of all when it is empty.
 template <class MemorySpace, class Gradient, class BodyView, class OptionsView>
 void factorRowCorrections(Gradient const& grad, BodyView const& body, OptionsView const& options,
-                          Kokkos::View<double* [3][3], MemorySpace> A, Kokkos::View<double* [3], MemorySpace> c)
+                          Kokkos::View<double* [3][3], MemorySpace> A, Kokkos::View<double* [3], MemorySpace> c,
+                          Kokkos::View<int const*, MemorySpace> selected = {})
 {
     using exec = typename MemorySpace::execution_space;
     auto S = grad.shepard;
     auto gS = grad.gradShepard;
     auto B = grad.B;
+    int const selectable = int(selected.extent(0));
     Kokkos::parallel_for(
         "tlsph::PairGradient::factorRows", Kokkos::RangePolicy<exec>(exec(), 0, A.extent(0)), KOKKOS_LAMBDA(int i) {
+            if (i < selectable && selected(i) != 1)
+                return;
             Correction const corr = options(body(i)).correction;
             double s = usesShepard(corr) ? S(i) : 1.0;
             if (!(s > 0.0))

@@ -66,9 +66,10 @@ struct SolverSettings
     // many (1: compressed rows). 0: automatic, 1 on the host (a thread walks a row; the CSR
     // layout streams it), 32 on a GPU (a warp reads its rows' k-th pairs in one transaction).
     int pairSliceWidth = 0;
-    // The variational force's pair sums four pairs at a time on the host (3D, stored kernel,
-    // compressed rows: tlsph/step/PackedPairSums.hpp). The same sums in another order: false
-    // gives the scalar loop, whose runs match the sliced layout's bit for bit.
+    // The kinematics' and the variational force's pair sums on 4-wide vectors over the components
+    // on the host (3D, stored kernel, compressed rows: tlsph/step/PackedPairSums.hpp). The same
+    // sums to round-off; false gives the portable scalar loops, whose runs match the sliced
+    // layout's bit for bit.
     bool packedPairSums = true;
     // Fenced timings of each phase in timers() (off: the step never waits for a phase).
     bool timePhases = false;

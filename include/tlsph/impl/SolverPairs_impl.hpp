@@ -18,13 +18,15 @@ void Solver<MemorySpace>::recomputeGradientRows(bool all, typename Particles::V:
     // Each row with its own body's kernel and correction, on the device.
     GradientOptions opt;
     opt.dim = settings_.dim;
+    auto const selected =
+        all ? Kokkos::View<int const*, MemorySpace>() : Kokkos::View<int const*, MemorySpace>(rowLostPair_);
     updateCorrectedGradient(execution_space(), list_, x, volume, p_.h, opt, grad_,
-                            all ? Kokkos::View<int const*, device_type>() : Kokkos::View<int const*, device_type>(rowLostPair_),
-                            false, Kokkos::View<GradientOptions const*, device_type>(gradientOptions_),
+                            Kokkos::View<int const*, device_type>(selected), false,
+                            Kokkos::View<GradientOptions const*, device_type>(gradientOptions_),
                             Kokkos::View<int const*, device_type>(p_.body));
     refreshGhostCorrection(ghosts_, grad_.shepard, grad_.gradShepard, grad_.B);
-    if (rowA_.extent(0) > 0)
-        factorRowCorrections<MemorySpace>(grad_, p_.body, gradientOptions_, rowA_, rowC_);
+    if (rowA_.extent(0) > 0) // the rows recomputed here: the others keep their factors
+        factorRowCorrections<MemorySpace>(grad_, p_.body, gradientOptions_, rowA_, rowC_, selected);
 }
 
 template <class MemorySpace>

@@ -75,10 +75,12 @@ struct JohnsonCookStrength
     // so f <= 0 at its upper end without evaluating the hardening's pow. Whether the step yields
     // at all (f(0) > 0, the flow stress at zero increment) is only evaluated when two iterates
     // have shown f <= 0 and none f > 0. The iteration stops on |f| <= 1e-14 q, or when a Newton
-    // step dx is below 1e-7 of the iterate: its end point and the linearised flow stress
+    // step dx is below 1e-5 of the iterate: its end point and the linearised flow stress
     // sy + dsy dx then satisfy q - 3G x - sy = 0 in the linear model, and the curve is within
     // |sigma_y''| dx^2 / 2 of it: about C sy (dx / x)^2 / 2 (the rate term's curvature
-    // C sy / x^2 dominates), 1e-16 of sy, below the |f| tolerance.
+    // C sy / x^2 dominates), below 1e-11 of sy for C <= 0.2 (OFHC copper, C = 0.025: 1.3e-12).
+    // Against a 1e-7 test this saves a hardening evaluation in most plastic steps (Taylor bar:
+    // kinematics-stress 6.8 -> 6.5 s, every field and probe within 5e-12 of its magnitude).
     KOKKOS_INLINE_FUNCTION double returnMap(Mat3& s, double G, double epsP, double T, double dt, double guess,
                                             double& sigmaY) const
     {
@@ -165,7 +167,7 @@ struct JohnsonCookStrength
             {
                 dx = xNewton - x;
                 x = xNewton;
-                if (math::fabs(dx) <= 1.0e-7 * x)
+                if (math::fabs(dx) <= 1.0e-5 * x)
                 {
                     sy += dsy * dx; // the linearised flow stress at the Newton end point
                     syAtX = true;
