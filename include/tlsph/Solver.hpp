@@ -252,7 +252,9 @@ class Solver
     void setupPairIntegrity(); // cohesive bodies: phi = 1 on intact pairs, 0 on broken ones
     // The step's kernels, by dimension and gradient source.
     void kickDrift(double dt, double t, double* maxMove2);
-    void launchKinematicsStress(double dt); // problems go to flags_
+    // Problems go to flags_. movedBlocks: the kick-drift wrote the owned particles' kinematics
+    // blocks (packed pair loops) since their u and v last changed.
+    void launchKinematicsStress(double dt, bool movedBlocks);
     void refreshGhostStressState();         // F, P, failed (and Q, r) of the mirror particles
     void refreshGhostFactors();             // Q, r of the mirror particles (the factored force)
     // Forces and (kick) the second half kick; returns the next step's limit (before CFL) with

@@ -40,6 +40,8 @@ void Solver<MemorySpace>::kickDrift(double dt, double t, double* maxMove2)
         k.ramp = ramp;
         for (int c = 0; c < 3; ++c)
             k.bodyForce[c] = settings_.bodyForce[c];
+        if (Dim == 3 && neighbourBlocks_.extent(0) > 0)
+            k.kinematicsBlocks = neighbourBlocks_.data();
         Kokkos::RangePolicy<execution_space> policy(execution_space(), 0, p_.numOwned);
         if (maxMove2)
         {
@@ -66,7 +68,7 @@ void Solver<MemorySpace>::kickDrift(double dt, double t, double* maxMove2)
 }
 
 template <class MemorySpace>
-void Solver<MemorySpace>::launchKinematicsStress(double dt)
+void Solver<MemorySpace>::launchKinematicsStress(double dt, bool movedBlocks)
 {
     Impl::PhaseTimer<execution_space> t(timers_.kinematicsStress, settings_.timePhases);
     Kokkos::RangePolicy<execution_space> policy(execution_space(), 0, p_.numOwned);
@@ -108,7 +110,10 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt)
                 if constexpr (decltype(k)::packable)
                     if (neighbourBlocks_.extent(0) > 0)
                     {
-                        packKinematicsBlocks(execution_space(), p_.numTotal(), p_.X, p_.u, p_.v, neighbourBlocks_);
+                        int const first = movedBlocks ? p_.numOwned : 0; // else the kick-drift's
+                        if (first < p_.numTotal())
+                            packKinematicsBlocks(execution_space(), first, p_.numTotal(), p_.X, p_.u, p_.v,
+                                                 neighbourBlocks_);
                         k.neighbourBlocks = neighbourBlocks_.data();
                     }
                 if constexpr (decltype(cohesiveTag)::value)
@@ -133,7 +138,7 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt)
 template <class MemorySpace>
 void Solver<MemorySpace>::computeKinematicsStress(double dt, StepStatus& status)
 {
-    launchKinematicsStress(dt);
+    launchKinematicsStress(dt, false);
     auto h = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), flags_.values);
     int const key = h(0);
     h(0) = StepFlags<MemorySpace>::none;
@@ -507,7 +512,7 @@ StepStatus Solver<MemorySpace>::step()
         Impl::PhaseTimer<execution_space> t(timers_.pairBreaking, settings_.timePhases);
         breakStretchedPairs();
     }
-    launchKinematicsStress(dt);
+    launchKinematicsStress(dt, true);
     {
         Impl::PhaseTimer<execution_space> t(timers_.halo, settings_.timePhases);
         exchangeStressState();

@@ -6,6 +6,7 @@
 // fixed order only when an energy balance is asked for). With contact, it also returns the
 // largest squared move since the last contact search (the Verlet skin test), as a reduction.
 #include <tlsph/Types.hpp>
+#include <tlsph/step/PackedPairSums.hpp>
 
 #include <Kokkos_Core.hpp>
 
@@ -20,6 +21,9 @@ struct KickDrift
     Kokkos::View<int const*, MemorySpace> constraint;
     typename Views<MemorySpace>::Scalar externalWork;
     Kokkos::View<double const* [3], MemorySpace> searchPositions; // contact: x at the last search
+    // The packed pair loops' kinematics blocks (tlsph/step/PackedPairSums.hpp), written here for
+    // the particles moved; null where the kinematics takes the portable loop.
+    double* kinematicsBlocks = nullptr;
     double dt = 0.0, halfDt = 0.0, ramp = 1.0;
     double bodyForce[3] = {0.0, 0.0, 0.0};
 
@@ -45,6 +49,8 @@ struct KickDrift
             v(i, c) = vc;
             x(i, c) += dt * vc;
             u(i, c) = x(i, c) - X(i, c);
+            if (kinematicsBlocks != nullptr)
+                storeKinematicsBlock(kinematicsBlocks, i, c, X(i, c), u(i, c), vc);
             work += dt * m * bodyForce[c] * vc;
         }
         externalWork(i) += work;

@@ -70,20 +70,28 @@ struct KinematicsBlock
     static constexpr int size = 9, X = 0, u = 3, v = 6;
 };
 
+// Component c of particle j's kinematics block (the kick-drift writes the owned particles' blocks
+// as it moves them: tlsph/step/KickDrift.hpp).
+KOKKOS_INLINE_FUNCTION void storeKinematicsBlock(double* blocks, int j, int c, double X, double u, double v)
+{
+    double* const b = blocks + PairIndex(KinematicsBlock::size) * j;
+    b[KinematicsBlock::X + c] = X;
+    b[KinematicsBlock::u + c] = u;
+    b[KinematicsBlock::v + c] = v;
+}
+
+// The blocks of particles [begin, end): all of them after a state set from outside, else the
+// ghosts and the halo, which the kick-drift does not move.
 template <class ExecSpace, class MemorySpace>
-void packKinematicsBlocks(ExecSpace const& space, int count, DenseVectors<double const> X, DenseVectors<double const> u,
-                          DenseVectors<double const> v, Kokkos::View<double*, MemorySpace> const& blocks)
+void packKinematicsBlocks(ExecSpace const& space, int begin, int end, DenseVectors<double const> X,
+                          DenseVectors<double const> u, DenseVectors<double const> v,
+                          Kokkos::View<double*, MemorySpace> const& blocks)
 {
     double* const out = blocks.data();
     Kokkos::parallel_for(
-        "tlsph::packKinematicsBlocks", Kokkos::RangePolicy<ExecSpace>(space, 0, count), KOKKOS_LAMBDA(int j) {
-            double* const b = out + PairIndex(KinematicsBlock::size) * j;
+        "tlsph::packKinematicsBlocks", Kokkos::RangePolicy<ExecSpace>(space, begin, end), KOKKOS_LAMBDA(int j) {
             for (int c = 0; c < 3; ++c)
-            {
-                b[KinematicsBlock::X + c] = X(j, c);
-                b[KinematicsBlock::u + c] = u(j, c);
-                b[KinematicsBlock::v + c] = v(j, c);
-            }
+                storeKinematicsBlock(out, j, c, X(j, c), u(j, c), v(j, c));
         });
 }
 
