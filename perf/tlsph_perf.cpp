@@ -2,7 +2,7 @@
 //
 //   tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--peer]
 //              [--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar]
-//              [--contact] [--mesh-fill TRIANGLES,PARTICLES]
+//              [--order morton|lattice] [--contact] [--mesh-fill TRIANGLES,PARTICLES]
 //   mpirun -np R tlsph_perf [--particles N[,N...]] ...   (the step on R ranks, one line per rank)
 //
 // --mesh-fill: the time to fill a closed triangle mesh (a UV sphere of about TRIANGLES
@@ -95,15 +95,17 @@ struct PerfProblem
 };
 
 // A cubic lattice block of about `target` particles (spacing 1 mm, h = 1.2 dx).
-// How the pair loops run: the layout's slice width (0: automatic) and whether the host takes the
-// packed pair sums (tlsph/step/PackedPairSums.hpp) where they apply.
-struct PairLoops
+// The data layout and the loops: the pair list's slice width (0: automatic), whether the host
+// takes the packed pair sums (tlsph/step/PackedPairSums.hpp) where they apply, and whether the
+// particles are stored along a Morton curve (else in the lattice's order, x fastest).
+struct Layout
 {
     int sliceWidth = 0;
     bool packed = true;
+    bool morton = true;
 };
 
-PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem problem, PairLoops loops)
+PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem problem, Layout layout)
 {
     PerfProblem out;
     int const m = std::max(2, int(std::lround(std::cbrt(double(target)))));
@@ -135,8 +137,8 @@ PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem p
     s.dim = 3;
     s.cfl = peer ? 0.1 : s.cfl;
     s.pairGradient = source;
-    s.pairSliceWidth = loops.sliceWidth;
-    s.packedPairSums = loops.packed;
+    s.pairSliceWidth = layout.sliceWidth;
+    s.packedPairSums = layout.packed;
     return out;
 }
 
@@ -144,12 +146,12 @@ PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem p
 // Under mpirun: the block cut over the ranks (tlsph/RankParticles.hpp). Rank 0 prints the CSV line
 // of all particles (the slowest rank's time) and a line per rank: its particles and halo, its
 // particle-steps/s, the bytes it sends per step and its time in the halo exchanges.
-void runRanks(long target, int steps, tlsph::PairGradientSource source, Problem problem, PairLoops loops)
+void runRanks(long target, int steps, tlsph::PairGradientSource source, Problem problem, Layout layout)
 {
     int rank = 0, size = 1;
     MPI_Comm_rank(MPI_COMM_WORLD, &rank);
     MPI_Comm_size(MPI_COMM_WORLD, &size);
-    auto const pr = perfProblem(target, source, problem, loops);
+    auto const pr = perfProblem(target, source, problem, layout);
     auto const part = tlsph::distributeParticles<MemSpace>(pr.pb.build<Kokkos::HostSpace>(), pr.settings, MPI_COMM_WORLD);
     tlsph::Solver<MemSpace> solver(part.particles, {pr.body}, pr.settings, part.halo);
     long const owned = solver.particles().numOwned;
@@ -203,15 +205,15 @@ void runRanks(long target, int steps, tlsph::PairGradientSource source, Problem 
 }
 #endif
 
-void runOne(long target, int steps, tlsph::PairGradientSource source, Problem problem, PairLoops loops)
+void runOne(long target, int steps, tlsph::PairGradientSource source, Problem problem, Layout layout)
 {
-    auto const pr = perfProblem(target, source, problem, loops);
+    auto const pr = perfProblem(target, source, problem, layout);
     auto const& pb = pr.pb;
     auto const& body = pr.body;
     auto const& s = pr.settings;
     bool const peer = problem == Problem::Peer;
     double const dx = 1e-3;
-    tlsph::Solver<MemSpace> solver(pb.build<MemSpace>(), {body}, s);
+    tlsph::Solver<MemSpace> solver(pb.build<MemSpace>(layout.morton), {body}, s);
     long const n = solver.particles().numOwned;
     long const pairs = solver.referenceList().numPairsInRows();
     double const neighbourBuild = solver.timers().neighbors;
@@ -421,7 +423,7 @@ int main(int argc, char* argv[])
     bool contact = false;
     std::vector<long> meshFill;
     auto source = tlsph::PairGradientSource::Automatic; // as the solver: stored on the host, recomputed on a GPU
-    PairLoops loops;
+    Layout layout;
     auto problem = Problem::Elastic;
     for (int i = 1; i < argc; ++i)
     {
@@ -455,7 +457,17 @@ int main(int argc, char* argv[])
             source = g == "stored" ? tlsph::PairGradientSource::Stored : tlsph::PairGradientSource::Recomputed;
         }
         else if (a == "--slice-width")
-            loops.sliceWidth = std::stoi(next());
+            layout.sliceWidth = std::stoi(next());
+        else if (a == "--order")
+        {
+            std::string const o = next();
+            if (o != "morton" && o != "lattice")
+            {
+                fmt::print(stderr, "tlsph_perf: --order is 'morton' or 'lattice', not '{}'\n", o);
+                return 2;
+            }
+            layout.morton = o == "morton";
+        }
         else if (a == "--pair-loops")
         {
             std::string const l = next();
@@ -464,7 +476,7 @@ int main(int argc, char* argv[])
                 fmt::print(stderr, "tlsph_perf: --pair-loops is 'packed' or 'scalar', not '{}'\n", l);
                 return 2;
             }
-            loops.packed = l == "packed";
+            layout.packed = l == "packed";
         }
         else if (a == "--mesh-fill")
         {
@@ -474,7 +486,7 @@ int main(int argc, char* argv[])
         else if (a == "-h" || a == "--help")
         {
             fmt::print("usage: tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--peer] "
-                       "[--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar] [--contact] "
+                       "[--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar] [--order morton|lattice] [--contact] "
                        "[--mesh-fill TRIANGLES,PARTICLES]\n");
             return 0;
         }
@@ -509,7 +521,7 @@ int main(int argc, char* argv[])
                            "interactions_per_second\n",
                            worldSize);
             for (long n : sizes)
-                runRanks(n, steps, source, problem, loops);
+                runRanks(n, steps, source, problem, layout);
             Kokkos::finalize();
             return 0;
         }
@@ -517,7 +529,7 @@ int main(int argc, char* argv[])
         fmt::print("# triad bandwidth {:.1f} GB/s\n", triadBandwidth(20000000));
         fmt::print("particles,neighbours_per_particle,steps,seconds,particle_steps_per_second,interactions_per_second\n");
         for (long n : sizes)
-            runOne(n, steps, source, problem, loops);
+            runOne(n, steps, source, problem, layout);
     }
     Kokkos::finalize();
     return 0;
