@@ -218,11 +218,9 @@ void Solver<MemorySpace>::setup()
     applyPreCracks();
     setupPairIntegrity();
     neighbourBlocks_ = Kokkos::View<double*, MemorySpace>();
-    if (packedForce())
-        neighbourBlocks_ = Kokkos::View<double*, MemorySpace>(Kokkos::view_alloc("tlsph::Solver::neighbourBlocks",
-                                                                                 Kokkos::WithoutInitializing),
-                                                              std::size_t(NeighbourBlock::size) * p_.numTotal() +
-                                                                  NeighbourBlock::padding);
+    if (packedForce()) // zeroed: the padding, read by the unused fourth lane of the last loads, is defined
+        neighbourBlocks_ = Kokkos::View<double*, MemorySpace>(
+            "tlsph::Solver::neighbourBlocks", std::size_t(NeighbourBlock::size) * p_.numTotal() + NeighbourBlock::padding);
     reverse_ = Kokkos::View<PairIndex*, MemorySpace>(); // nothing needs the reverse pairs after the pre-cracks
 
     auto const [count, first] = countSingular(space, grad_, p_.numOwned); // each particle once over the ranks
