@@ -51,7 +51,8 @@ void packNeighbourBlocks(ExecSpace const& space, int count, DenseTensors<double 
             for (int c = 0; c < 9; ++c) // column b = c / 3, row a = c % 3
             {
                 b[NeighbourBlock::Q + c] = Q(j, c % 3, c / 3);
-                b[NeighbourBlock::F + c] = withF ? F(j, c % 3, c / 3) : 0.0;
+                if (withF) // read only by the hourglass term
+                    b[NeighbourBlock::F + c] = F(j, c % 3, c / 3);
             }
             for (int c = 0; c < 3; ++c)
             {
@@ -99,8 +100,6 @@ void packKinematicsBlocks(ExecSpace const& space, int begin, int end, DenseVecto
 namespace Impl
 {
 typedef double Double4 __attribute__((vector_size(32)));
-
-inline double laneSum(Double4 v) { return (v[0] + v[1]) + (v[2] + v[3]); }
 } // namespace Impl
 
 // Row i's pairs [begin, end) (compressed rows) in the kinematics (tlsph/step/KinematicsStress.hpp):
