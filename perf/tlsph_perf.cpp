@@ -2,7 +2,7 @@
 //
 //   tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--peer]
 //              [--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar]
-//              [--order morton|lattice] [--contact] [--mesh-fill TRIANGLES,PARTICLES]
+//              [--order cells|morton|lattice] [--contact] [--mesh-fill TRIANGLES,PARTICLES]
 //   mpirun -np R tlsph_perf [--particles N[,N...]] ...   (the step on R ranks, one line per rank)
 //
 // --mesh-fill: the time to fill a closed triangle mesh (a UV sphere of about TRIANGLES
@@ -96,14 +96,30 @@ struct PerfProblem
 
 // A cubic lattice block of about `target` particles (spacing 1 mm, h = 1.2 dx).
 // The data layout and the loops: the pair list's slice width (0: automatic), whether the host
-// takes the packed pair sums (tlsph/step/PackedPairSums.hpp) where they apply, and whether the
-// particles are stored along a Morton curve (else in the lattice's order, x fastest).
+// takes the packed pair sums (tlsph/step/PackedPairSums.hpp) where they apply, and the order the
+// particles are stored in: by cells, x fastest (what every case gets: tlsph/SpaceFillingCurve.hpp),
+// along a Morton curve, or as the lattice was listed (x fastest, the cells' order by another road).
+enum class ParticleOrder
+{
+    Cells,
+    Morton,
+    Lattice
+};
+
 struct Layout
 {
     int sliceWidth = 0;
     bool packed = true;
-    bool morton = true;
+    ParticleOrder order = ParticleOrder::Cells;
 };
+
+template <class MemorySpace>
+tlsph::ParticleSet<MemorySpace> buildParticles(tlsph::ParticleBuilder const& pb, ParticleOrder order)
+{
+    if (order == ParticleOrder::Morton)
+        return pb.buildInOrder<MemorySpace>(tlsph::mortonOrder(pb.X));
+    return pb.build<MemorySpace>(order == ParticleOrder::Cells);
+}
 
 PerfProblem perfProblem(long target, tlsph::PairGradientSource source, Problem problem, Layout layout)
 {
@@ -213,7 +229,7 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     auto const& s = pr.settings;
     bool const peer = problem == Problem::Peer;
     double const dx = 1e-3;
-    tlsph::Solver<MemSpace> solver(pb.build<MemSpace>(layout.morton), {body}, s);
+    tlsph::Solver<MemSpace> solver(buildParticles<MemSpace>(pb, layout.order), {body}, s);
     long const n = solver.particles().numOwned;
     long const pairs = solver.referenceList().numPairsInRows();
     double const neighbourBuild = solver.timers().neighbors;
@@ -461,12 +477,14 @@ int main(int argc, char* argv[])
         else if (a == "--order")
         {
             std::string const o = next();
-            if (o != "morton" && o != "lattice")
+            if (o != "cells" && o != "morton" && o != "lattice")
             {
-                fmt::print(stderr, "tlsph_perf: --order is 'morton' or 'lattice', not '{}'\n", o);
+                fmt::print(stderr, "tlsph_perf: --order is 'cells', 'morton' or 'lattice', not '{}'\n", o);
                 return 2;
             }
-            layout.morton = o == "morton";
+            layout.order = o == "cells" ? ParticleOrder::Cells
+                           : o == "morton" ? ParticleOrder::Morton
+                                           : ParticleOrder::Lattice;
         }
         else if (a == "--pair-loops")
         {
@@ -486,7 +504,7 @@ int main(int argc, char* argv[])
         else if (a == "-h" || a == "--help")
         {
             fmt::print("usage: tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--peer] "
-                       "[--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar] [--order morton|lattice] [--contact] "
+                       "[--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar] [--order cells|morton|lattice] [--contact] "
                        "[--mesh-fill TRIANGLES,PARTICLES]\n");
             return 0;
         }

@@ -32,9 +32,10 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
     RankCaseParticles out;
     PointReductions const reduce{[&](std::vector<double>& v) { ranks.sum(v); },
                                  [&](std::vector<double>& v) { ranks.max(v); }};
-    // 1. A share of the particles: the cuts, and the problem's box (its Morton curve).
+    // 1. A share of the particles: the cuts, and the problem's ordering grid (its box and its
+    // smallest h: the orderingGrid that one rank builds from every particle).
     BisectionTree tree;
-    std::array<std::array<double, 3>, 2> box;
+    OrderingGrid grid;
     {
         auto share = buildCaseParticles(
             c, limit, [&](Point3 const&, GlobalId g) { return g % size == rank; }, size);
@@ -43,19 +44,23 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
         out.mostHeld = long(share.particles.size());
         tree = caseBisection(c, share.particles, size, reduce);
         double const inf = std::numeric_limits<double>::infinity();
-        std::vector<double> extent(6, -inf); // the maxima of X and -X
-        for (auto const& p : share.particles.X)
+        std::vector<double> extent(7, -inf); // the maxima of X, of -X and of -h
+        for (std::size_t i = 0; i < share.particles.size(); ++i)
+        {
             for (std::size_t d = 0; d < 3; ++d)
             {
-                extent[d] = std::max(extent[d], p[d]);
-                extent[3 + d] = std::max(extent[3 + d], -p[d]);
+                extent[d] = std::max(extent[d], share.particles.X[i][d]);
+                extent[3 + d] = std::max(extent[3 + d], -share.particles.X[i][d]);
             }
+            extent[6] = std::max(extent[6], -share.particles.h[i]);
+        }
         ranks.max(extent);
         for (std::size_t d = 0; d < 3; ++d)
         {
-            box[0][d] = -extent[3 + d];
-            box[1][d] = extent[d];
+            grid.lo[d] = -extent[3 + d];
+            grid.hi[d] = extent[d];
         }
+        grid.cell = 0.5 * -extent[6];
     }
     // 2. The particles near this rank's first box: the pairs of its own rows, the weights of the
     // cut a run makes (the work of each row; the first cut only estimated them by body).
@@ -95,7 +100,7 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
     for (std::size_t i = 0; i < pb.size(); ++i)
         owned[i] = tree.partOf(pb.X[i], pb.gid[i]) == rank;
     checkParticleNeighbours(c, pb, owned, ranks);
-    out.particles = pb.build<Kokkos::HostSpace>(true, box);
+    out.particles = pb.build<Kokkos::HostSpace>(true, grid);
     out.cuts = tree;
     out.part.resize(pb.size());
     for (std::size_t k = 0; k < pb.size(); ++k)

@@ -41,7 +41,7 @@ BisectionTree caseBisection(DynamicsCase const& c, ParticleBuilder const& pb, in
 struct RankCaseParticles
 {
     ParticleSet<Kokkos::HostSpace> particles; // this rank's and those near its box, owned, in the
-                                              // order of the problem's Morton curve
+                                              // problem's order (its OrderingGrid)
     std::vector<int> part;                    // the rank of each
     BisectionTree cuts;                       // every rank's part
     std::vector<ProbeSelection> probes;       // of the whole case

@@ -1,5 +1,6 @@
 // Partitions of the reference configuration and their halos (tlsph/Decomposition.hpp).
 #include <tlsph/Decomposition.hpp>
+#include <tlsph/SpaceFillingCurve.hpp>
 
 #include <fmt/format.h>
 
@@ -279,12 +280,15 @@ std::vector<int> partitionParticles(std::vector<std::array<double, 3>> const& X,
     std::vector<int> out(n, 0);
     if (method == PartitionMethod::MortonRanges)
     {
-        // Particle i goes to the part its weight's midpoint falls in: contiguous, balanced ranges.
+        // Along the Morton curve of the particles' box, particle i goes to the part its weight's
+        // midpoint falls in: contiguous, balanced ranges of the curve.
         double const total = std::accumulate(weight.begin(), weight.end(), 0.0);
         double before = 0.0;
-        for (std::size_t i = 0; i < n; ++i)
+        auto const curve = mortonOrder(X);
+        for (std::size_t k = 0; k < n; ++k)
         {
-            double const mid = total > 0.0 ? (before + 0.5 * weight[i]) / total : double(i) / double(n);
+            std::size_t const i = std::size_t(curve[k]);
+            double const mid = total > 0.0 ? (before + 0.5 * weight[i]) / total : double(k) / double(n);
             out[i] = std::min(parts - 1, int(mid * parts));
             before += weight[i];
         }

@@ -98,7 +98,7 @@ TEST(TLSPH_SUITE(Decomposition), PartsAreBalancedByPairsAndShapedAsPromised)
     // Weight balance (the pairs of each part's rows; the finer body's particles have as many
     // pairs as the coarse one's, so particle counts differ where a part holds both): Morton ranges
     // are within one particle's weight of the mean (the midpoint rule), the bisection within
-    // one particle's weight per level. Morton parts are contiguous ranges of the particle order;
+    // one particle's weight per level. Morton parts are contiguous ranges of the Morton curve;
     // bisection parts are boxes whose interiors do not overlap.
     auto solver = twoBodies();
     auto const& q = std::as_const(solver).particles();
@@ -134,12 +134,14 @@ TEST(TLSPH_SUITE(Decomposition), PartsAreBalancedByPairsAndShapedAsPromised)
         EXPECT_EQ(misplaced, 0);
         std::vector<double> wm(static_cast<std::size_t>(parts), 0.0), wr(std::size_t(parts), 0.0);
         std::vector<std::array<double, 6>> box(static_cast<std::size_t>(parts), {1e9, 1e9, 1e9, -1e9, -1e9, -1e9});
+        auto const curve = mortonOrder(position); // Morton parts: contiguous along it
+        for (int k = 1; k < n; ++k)
+        {
+            EXPECT_GE(morton[std::size_t(curve[std::size_t(k)])], morton[std::size_t(curve[std::size_t(k - 1)])])
+                << "particle " << curve[std::size_t(k)];
+        }
         for (int i = 0; i < n; ++i)
         {
-            if (i > 0)
-            {
-                EXPECT_GE(morton[std::size_t(i)], morton[std::size_t(i - 1)]) << "particle " << i;
-            }
             wm[std::size_t(morton[std::size_t(i)])] += weight[std::size_t(i)];
             wr[std::size_t(rcb[std::size_t(i)])] += weight[std::size_t(i)];
             auto& b = box[std::size_t(rcb[std::size_t(i)])];

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <numeric>
 #include <random>
 #include <set>
 #include <vector>
@@ -181,5 +182,52 @@ TEST(TLSPH_SUITE(NeighborList), MortonOrderIsAPermutationThatImprovesLocality)
     double const after = meanStep([&](std::size_t k) { return pts[perm[k]]; });
     // Random order: mean step ~0.66; along the curve it is a few times the mean spacing (~0.06).
     EXPECT_LT(after, 0.2 * before);
+}
+
+TEST(TLSPH_SUITE(NeighborList), CellLineOrderIsTheLatticeOrderAndTheSameOnAnySubset)
+{
+    // A 7 x 5 x 4 lattice of spacing 1e-3 listed in a shuffled order, h = 1.2 dx (cells of
+    // 0.6 dx): the order must be the lattice's own, index x + 7 (y + 5 z).
+    double const dx = 1e-3;
+    std::vector<std::array<double, 3>> lattice;
+    for (int z = 0; z < 4; ++z)
+        for (int y = 0; y < 5; ++y)
+            for (int x = 0; x < 7; ++x)
+                lattice.push_back({0.25 + x * dx, -0.5 + y * dx, 3.0 + z * dx});
+    std::vector<int> shuffle(lattice.size());
+    std::iota(shuffle.begin(), shuffle.end(), 0);
+    std::mt19937 gen(11);
+    std::shuffle(shuffle.begin(), shuffle.end(), gen);
+    std::vector<std::array<double, 3>> pts;
+    for (int i : shuffle)
+        pts.push_back(lattice[std::size_t(i)]);
+    auto const grid = tlsph::orderingGrid(pts, std::vector<double>(pts.size(), 1.2 * dx));
+    EXPECT_DOUBLE_EQ(grid.cell, 0.6 * dx);
+    auto const perm = tlsph::cellLineOrder(pts, grid);
+    ASSERT_EQ(perm.size(), pts.size());
+    for (std::size_t k = 0; k < perm.size(); ++k)
+        EXPECT_EQ(shuffle[std::size_t(perm[k])], int(k)) << "place " << k;
+    // Jittered points (ties within cells): on the whole problem's grid, every subset is in the
+    // order the whole set has (what lets every rank order its particles as one rank would).
+    std::uniform_real_distribution<double> u(-0.45 * dx, 0.45 * dx);
+    for (auto& p : pts)
+        for (auto& c : p)
+            c += u(gen);
+    auto const whole = tlsph::cellLineOrder(pts, grid);
+    std::vector<int> place(pts.size());
+    for (std::size_t k = 0; k < whole.size(); ++k)
+        place[std::size_t(whole[k])] = int(k);
+    std::vector<std::array<double, 3>> subset;
+    std::vector<int> from;
+    for (std::size_t i = 0; i < pts.size(); ++i)
+        if (i % 3 != 1)
+        {
+            subset.push_back(pts[i]);
+            from.push_back(int(i));
+        }
+    auto const part = tlsph::cellLineOrder(subset, grid);
+    for (std::size_t k = 1; k < part.size(); ++k)
+        EXPECT_LT(place[std::size_t(from[std::size_t(part[k - 1])])], place[std::size_t(from[std::size_t(part[k])])])
+            << "subset place " << k;
 }
 } // namespace

@@ -6,8 +6,8 @@
 // Two partitions, both balanced by a weight per particle (the work of its row: its reference
 // pairs, or before any list exists its body's pairs per particle, so that bodies of different
 // spacing balance too):
-// - MortonRanges: contiguous ranges of the particle order, which is a Morton (Z-order) curve over
-//   all bodies (tlsph/ParticleBuilder.hpp); a range is a union of octree cells;
+// - MortonRanges: contiguous ranges of the Morton (Z-order) curve over the particles' bounding
+//   box (tlsph/SpaceFillingCurve.hpp), all bodies on one curve; a range is a union of octree cells;
 // - CoordinateBisection: recursive coordinate bisection (Berger & Bokhari, IEEE Trans. Comput.
 //   C-36 (1987) 570): cut the longest extent of the part's bounding box at the weighted median,
 //   give each side its share of the ranks, repeat. Every part is a box (BisectionTree).

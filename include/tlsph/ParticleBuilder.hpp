@@ -5,6 +5,9 @@
 
 #include <array>
 #include <cmath>
+#include <numeric>
+#include <stdexcept>
+#include <string>
 #include <optional>
 #include <vector>
 
@@ -69,19 +72,29 @@ struct ParticleBuilder
                 prescribedV[i][d] = velocity[d];
     }
 
-    // Builds the device particle set. With `sort`, particles are reordered along a Morton curve
-    // over the box [lo, hi] (default: their bounding box; a builder of some of the problem's
-    // particles passes the problem's, so that every rank orders its particles as one rank would).
-    // Global ids keep the insertion order, so output can be mapped back.
+    // Builds the device particle set. With `sort`, particles are reordered by cells, x fastest
+    // (cellLineOrder, tlsph/SpaceFillingCurve.hpp) on `grid` (default: orderingGrid of these
+    // particles; a builder of some of the problem's particles passes the problem's, so that every
+    // rank orders its particles as one rank would). Global ids keep the insertion order, so
+    // output can be mapped back.
     template <class MemorySpace>
-    ParticleSet<MemorySpace> build(bool sort = true, std::optional<std::array<std::array<double, 3>, 2>> box = {}) const
+    ParticleSet<MemorySpace> build(bool sort = true, std::optional<OrderingGrid> grid = {}) const
+    {
+        std::vector<int> order(X.size());
+        std::iota(order.begin(), order.end(), 0);
+        if (sort)
+            order = cellLineOrder(X, grid ? *grid : orderingGrid(X, h));
+        return buildInOrder<MemorySpace>(order);
+    }
+
+    // The same with particle k of the set the builder's order[k] (a permutation).
+    template <class MemorySpace>
+    ParticleSet<MemorySpace> buildInOrder(std::vector<int> const& order) const
     {
         int const n = int(X.size());
-        std::vector<int> order(n);
-        for (int i = 0; i < n; ++i)
-            order[i] = i;
-        if (sort)
-            order = box ? mortonOrder(X, (*box)[0], (*box)[1]) : mortonOrder(X);
+        if (order.size() != X.size())
+            throw std::invalid_argument("tlsph::ParticleBuilder::buildInOrder: " + std::to_string(order.size()) +
+                                        " places for " + std::to_string(n) + " particles");
         ParticleSet<MemorySpace> p(dim, n);
         auto Xh = Kokkos::create_mirror_view(p.X);
         auto vh = Kokkos::create_mirror_view(p.v);

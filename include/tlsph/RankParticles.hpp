@@ -38,7 +38,7 @@ struct RankParticles
 };
 
 // `near`: this rank's particles and every particle within 4 h (two kernel supports, h the largest
-// smoothing length) of them, owned (no ghosts), in the order of the problem's Morton curve
+// smoothing length) of them, owned (no ghosts), in the order of the problem's ordering grid
 // (tlsph/ParticleBuilder.hpp; every rank then agrees on the order of what it exchanges);
 // `part`: the rank of each; `settings`: the problem's (its dimension and mirror planes).
 template <class MemorySpace>
