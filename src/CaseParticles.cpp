@@ -32,8 +32,8 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
     RankCaseParticles out;
     PointReductions const reduce{[&](std::vector<double>& v) { ranks.sum(v); },
                                  [&](std::vector<double>& v) { ranks.max(v); }};
-    // 1. A share of the particles: the cuts, and the problem's ordering grid (its box and its
-    // smallest h: the orderingGrid that one rank builds from every particle).
+    // 1. A share of the particles: the cuts, and the problem's ordering grid (its box and each
+    // body's smallest h: the orderingGrid that one rank builds from every particle).
     BisectionTree tree;
     OrderingGrid grid;
     {
@@ -44,7 +44,8 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
         out.mostHeld = long(share.particles.size());
         tree = caseBisection(c, share.particles, size, reduce);
         double const inf = std::numeric_limits<double>::infinity();
-        std::vector<double> extent(7, -inf); // the maxima of X, of -X and of -h
+        std::size_t const bodies = c.bodies.size();
+        std::vector<double> extent(6 + bodies, -inf); // the maxima of X, of -X and of each body's -h
         for (std::size_t i = 0; i < share.particles.size(); ++i)
         {
             for (std::size_t d = 0; d < 3; ++d)
@@ -52,7 +53,8 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
                 extent[d] = std::max(extent[d], share.particles.X[i][d]);
                 extent[3 + d] = std::max(extent[3 + d], -share.particles.X[i][d]);
             }
-            extent[6] = std::max(extent[6], -share.particles.h[i]);
+            auto const b = std::size_t(share.particles.body[i]);
+            extent[6 + b] = std::max(extent[6 + b], -share.particles.h[i]);
         }
         ranks.max(extent);
         for (std::size_t d = 0; d < 3; ++d)
@@ -60,7 +62,9 @@ RankCaseParticles rankCaseParticles(DynamicsCase const& c, MemoryLimit const& li
             grid.lo[d] = -extent[3 + d];
             grid.hi[d] = extent[d];
         }
-        grid.cell = 0.5 * -extent[6];
+        grid.cell.resize(bodies);
+        for (std::size_t b = 0; b < bodies; ++b)
+            grid.cell[b] = 0.5 * -extent[6 + b]; // +inf for a body without particles
     }
     // 2. The particles near this rank's first box: the pairs of its own rows, the weights of the
     // cut a run makes (the work of each row; the first cut only estimated them by body).

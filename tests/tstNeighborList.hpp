@@ -186,24 +186,49 @@ TEST(TLSPH_SUITE(NeighborList), MortonOrderIsAPermutationThatImprovesLocality)
 
 TEST(TLSPH_SUITE(NeighborList), CellLineOrderIsTheLatticeOrderAndTheSameOnAnySubset)
 {
-    // A 7 x 5 x 4 lattice of spacing 1e-3 listed in a shuffled order, h = 1.2 dx (cells of
-    // 0.6 dx): the order must be the lattice's own, index x + 7 (y + 5 z).
+    // Two bodies listed shuffled together: a 7 x 5 x 4 lattice of spacing dx = 1e-3 at h = 1.2 dx
+    // (cells of 0.6 dx) and, overlapping it, a 3 x 3 x 2 lattice of spacing 3 dx at h = 1.5 (3 dx)
+    // (cells of 2.25 dx: the finer body's cells would split nothing here, its own keep it whole).
+    // The order must be body 0 in its lattice order, index x + 7 (y + 5 z), then body 1 in its
+    // own, 140 + x + 3 (y + 3 z).
     double const dx = 1e-3;
     std::vector<std::array<double, 3>> lattice;
+    std::vector<int> latticeBody;
+    std::vector<double> latticeH;
     for (int z = 0; z < 4; ++z)
         for (int y = 0; y < 5; ++y)
             for (int x = 0; x < 7; ++x)
+            {
                 lattice.push_back({0.25 + x * dx, -0.5 + y * dx, 3.0 + z * dx});
+                latticeBody.push_back(0);
+                latticeH.push_back(1.2 * dx);
+            }
+    for (int z = 0; z < 2; ++z)
+        for (int y = 0; y < 3; ++y)
+            for (int x = 0; x < 3; ++x)
+            {
+                lattice.push_back({0.2505 + 3 * x * dx, -0.4995 + 3 * y * dx, 3.0005 + 3 * z * dx});
+                latticeBody.push_back(1);
+                latticeH.push_back(4.5 * dx);
+            }
     std::vector<int> shuffle(lattice.size());
     std::iota(shuffle.begin(), shuffle.end(), 0);
     std::mt19937 gen(11);
     std::shuffle(shuffle.begin(), shuffle.end(), gen);
     std::vector<std::array<double, 3>> pts;
+    std::vector<int> body;
+    std::vector<double> h;
     for (int i : shuffle)
+    {
         pts.push_back(lattice[std::size_t(i)]);
-    auto const grid = tlsph::orderingGrid(pts, std::vector<double>(pts.size(), 1.2 * dx));
-    EXPECT_DOUBLE_EQ(grid.cell, 0.6 * dx);
-    auto const perm = tlsph::cellLineOrder(pts, grid);
+        body.push_back(latticeBody[std::size_t(i)]);
+        h.push_back(latticeH[std::size_t(i)]);
+    }
+    auto const grid = tlsph::orderingGrid(pts, h, body);
+    ASSERT_EQ(grid.cell.size(), 2u);
+    EXPECT_DOUBLE_EQ(grid.cell[0], 0.6 * dx);
+    EXPECT_DOUBLE_EQ(grid.cell[1], 2.25 * dx);
+    auto const perm = tlsph::cellLineOrder(pts, body, grid);
     ASSERT_EQ(perm.size(), pts.size());
     for (std::size_t k = 0; k < perm.size(); ++k)
         EXPECT_EQ(shuffle[std::size_t(perm[k])], int(k)) << "place " << k;
@@ -213,19 +238,20 @@ TEST(TLSPH_SUITE(NeighborList), CellLineOrderIsTheLatticeOrderAndTheSameOnAnySub
     for (auto& p : pts)
         for (auto& c : p)
             c += u(gen);
-    auto const whole = tlsph::cellLineOrder(pts, grid);
+    auto const whole = tlsph::cellLineOrder(pts, body, grid);
     std::vector<int> place(pts.size());
     for (std::size_t k = 0; k < whole.size(); ++k)
         place[std::size_t(whole[k])] = int(k);
     std::vector<std::array<double, 3>> subset;
-    std::vector<int> from;
+    std::vector<int> subsetBody, from;
     for (std::size_t i = 0; i < pts.size(); ++i)
         if (i % 3 != 1)
         {
             subset.push_back(pts[i]);
+            subsetBody.push_back(body[i]);
             from.push_back(int(i));
         }
-    auto const part = tlsph::cellLineOrder(subset, grid);
+    auto const part = tlsph::cellLineOrder(subset, subsetBody, grid);
     for (std::size_t k = 1; k < part.size(); ++k)
         EXPECT_LT(place[std::size_t(from[std::size_t(part[k - 1])])], place[std::size_t(from[std::size_t(part[k])])])
             << "subset place " << k;

@@ -83,7 +83,7 @@ struct ParticleBuilder
         std::vector<int> order(X.size());
         std::iota(order.begin(), order.end(), 0);
         if (sort)
-            order = cellLineOrder(X, grid ? *grid : orderingGrid(X, h));
+            order = cellLineOrder(X, body, grid ? *grid : orderingGrid(X, h, body));
         return buildInOrder<MemorySpace>(order);
     }
 

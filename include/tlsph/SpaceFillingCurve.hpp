@@ -2,8 +2,8 @@
 // Orders of particles in memory that keep particles close in space close in memory, so that
 // neighbour gathers hit cache lines already loaded:
 // - mortonOrder: along a Morton (Z-order) curve (the partition's ranges: tlsph/Decomposition.hpp);
-// - cellLineOrder: by cells of about the particle spacing, x fastest, then y, then z (the order
-//   particles are stored in: tlsph/ParticleBuilder.hpp). On a lattice it is the lattice's own
+// - cellLineOrder: by body, then by cells of about the body's spacing, x fastest, then y, then z
+//   (the order particles are stored in: tlsph/ParticleBuilder.hpp). On a lattice it is the lattice's own
 //   order: a row's neighbours lie on a few x-lines, each of which the pair loop reads as one
 //   forward stream that the hardware prefetcher follows; the Morton curve breaks those streams
 //   every few particles (perf/README.md: 9 % faster at 64,000 particles, 14 % at 512,000).
@@ -83,41 +83,55 @@ inline std::vector<int> mortonOrder(std::vector<std::array<double, 3>> const& po
     return mortonOrder(points, box[0], box[1]);
 }
 
-// The grid cellLineOrder sorts by: a box and a cell side. Every rank of a run orders its
-// particles on the problem's grid, so that any subset of the particles is in the order the
+// The grid cellLineOrder sorts by: a box and a cell side per body. Every rank of a run orders
+// its particles on the problem's grid, so that any subset of the particles is in the order the
 // whole problem has (the same sums in the same order on any number of ranks).
 struct OrderingGrid
 {
     std::array<double, 3> lo{0, 0, 0}, hi{0, 0, 0};
-    double cell = 0.0;
+    std::vector<double> cell; // of body b: cell[b]
 };
 
-// The grid of the points' bounding box with cells of half the smallest smoothing length: at
-// h <= 2 dx a cell is at most one spacing, so every lattice line has its own cells.
-inline OrderingGrid orderingGrid(std::vector<std::array<double, 3>> const& points, std::vector<double> const& h)
+// The grid of the points' bounding box with the cells of each body half its smallest smoothing
+// length: at h <= 2 dx a cell is at most one spacing, so every lattice line has its own cells.
+inline OrderingGrid orderingGrid(std::vector<std::array<double, 3>> const& points, std::vector<double> const& h,
+                                 std::vector<int> const& body)
 {
     auto const box = boundingBox(points);
-    double const smallest = h.empty() ? 0.0 : *std::min_element(h.begin(), h.end());
-    return {box[0], box[1], 0.5 * smallest};
+    OrderingGrid grid{box[0], box[1], {}};
+    for (std::size_t i = 0; i < points.size() && i < h.size() && i < body.size(); ++i)
+    {
+        auto const b = std::size_t(std::max(0, body[i]));
+        if (b >= grid.cell.size())
+            grid.cell.resize(b + 1, std::numeric_limits<double>::infinity());
+        grid.cell[b] = std::min(grid.cell[b], 0.5 * h[i]);
+    }
+    return grid;
 }
 
-// Permutation that orders the points by the cells of `grid` (cell centres on lo + k cell),
-// z slowest, x fastest; points that share a cell along the Morton curve of the box, then in
-// their original order. A grid without a positive cell has one cell: the Morton order.
-inline std::vector<int> cellLineOrder(std::vector<std::array<double, 3>> const& points, OrderingGrid const& grid)
+// Permutation that orders the points by body, then by the cells of their body on `grid` (cell
+// centres on lo + k cell), z slowest, x fastest; points that share a cell along the Morton curve
+// of the box, then in their original order. Each body is one contiguous range (its pairs stay
+// inside it). A body without a positive, finite cell has one cell: its Morton order.
+inline std::vector<int> cellLineOrder(std::vector<std::array<double, 3>> const& points, std::vector<int> const& body,
+                                      OrderingGrid const& grid)
 {
-    using Key = std::tuple<std::int64_t, std::int64_t, std::int64_t, std::uint64_t>;
+    using Key = std::tuple<int, std::int64_t, std::int64_t, std::int64_t, std::uint64_t>;
     double const cellsMax = 0x1p52; // exact in a double and an int64
-    auto cellOf = [&](std::array<double, 3> const& p, int d) -> std::int64_t
+    auto cellOf = [&](std::array<double, 3> const& p, int b, int d) -> std::int64_t
     {
-        if (!(grid.cell > 0.0) || !(grid.cell < std::numeric_limits<double>::infinity()))
+        double const cell = b >= 0 && std::size_t(b) < grid.cell.size() ? grid.cell[std::size_t(b)] : 0.0;
+        if (!(cell > 0.0) || !(cell < std::numeric_limits<double>::infinity()))
             return 0;
-        return std::int64_t(std::clamp(std::round((p[std::size_t(d)] - grid.lo[std::size_t(d)]) / grid.cell), 0.0, cellsMax));
+        return std::int64_t(std::clamp(std::round((p[std::size_t(d)] - grid.lo[std::size_t(d)]) / cell), 0.0, cellsMax));
     };
     std::vector<Key> keys(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
-        keys[i] = Key{cellOf(points[i], 2), cellOf(points[i], 1), cellOf(points[i], 0),
+    {
+        int const b = i < body.size() ? body[i] : 0;
+        keys[i] = Key{b, cellOf(points[i], b, 2), cellOf(points[i], b, 1), cellOf(points[i], b, 0),
                       mortonCode(points[i], grid.lo, grid.hi)};
+    }
     std::vector<int> perm(points.size());
     std::iota(perm.begin(), perm.end(), 0);
     std::stable_sort(perm.begin(), perm.end(), [&](int a, int b) { return keys[std::size_t(a)] < keys[std::size_t(b)]; });
