@@ -4,7 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <set>
+#include <tuple>
 
 namespace
 {
@@ -349,7 +352,8 @@ TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedKernelsGiveTheSameMotion)
 // A plate (2D) or slab (3D) pulled apart by a velocity field while its pairs break (critical
 // stretch 0.01), next to the mirror plane y = 0, with hourglass control: the two tests below.
 Solver<MemSpace> breakingPlate(int dim, PairGradientSource source, CorrectionAfterBreak afterBreak,
-                               double softeningOnset, int sliceWidth, bool packedPairSums = true)
+                               double softeningOnset, int sliceWidth, bool packedPairSums = true,
+                               bool reverseOrder = false)
 {
     double const dx = 0.1;
     ParticleBuilder pb(dim);
@@ -370,7 +374,11 @@ Solver<MemSpace> breakingPlate(int dim, PairGradientSource source, CorrectionAft
     s.pairGradient = source;
     s.pairSliceWidth = sliceWidth;
     s.packedPairSums = packedPairSums;
-    return Solver<MemSpace>(pb.build<MemSpace>(), {body}, s);
+    if (!reverseOrder)
+        return Solver<MemSpace>(pb.build<MemSpace>(), {body}, s);
+    auto order = cellLineOrder(pb.X, pb.body, orderingGrid(pb.X, pb.h, pb.body)); // build()'s order,
+    std::reverse(order.begin(), order.end());                                     // backwards
+    return Solver<MemSpace>(pb.buildInOrder<MemSpace>(order), {body}, s);
 }
 
 TEST(TLSPH_SUITE(SolverPatch), StoredAndRecomputedKernelsAgreeWhilePairsBreak)
@@ -483,6 +491,49 @@ TEST(TLSPH_SUITE(SolverPatch), SlicedAndCompressedRowsGiveTheSameBits)
             EXPECT_EQ(restarted.brokenPairs(), broken);
             EXPECT_EQ(fields(restarted), expected) << "restarted on width 32";
         }
+}
+
+TEST(TLSPH_SUITE(SolverPatch), SavedBrokenPairsRestoreOnAnotherParticleOrder)
+{
+    // A state saved with pairs broken (the 3D slab above: critical stretch, a mirror plane, so
+    // pairs to mirror ghosts break too) restored into the same case stored in the reverse order:
+    // the broken pairs, named by the row's global id, the neighbour's and its reflection and read
+    // from each solver's list directly, must be the same set. The saved mask holds each row's
+    // pairs in list order, which is storage-free because the reference rows are sorted by
+    // neighbour id and reflection (Solver::rowKeys); a list left in search order (by cell, then
+    // local index) would break other pairs here.
+    auto brokenPairs = [](Solver<MemSpace> const& solver)
+    {
+        auto const list = hostCopy(solver.referenceList());
+        auto const rows = list.rows();
+        auto const gid = host(solver.particles().gid);
+        auto const& ghosts = solver.ghosts();
+        auto const reflection = host(ghosts.reflection);
+        std::set<std::tuple<long, long, int>> out;
+        for (LocalIndex k = 0; k < solver.particles().numOwned; ++k)
+            for (PairIndex p = rows.begin(k); p < rows.end(k); p += rows.stride())
+                if (list.indices(p) < 0)
+                {
+                    LocalIndex const j = Impl::pairNeighbour(list.indices(p));
+                    int const image = !ghosts.empty() && j >= ghosts.numSources ? reflection(j - ghosts.numSources) : 0;
+                    out.insert({long(gid(k)), long(gid(j)), image});
+                }
+        return out;
+    };
+    auto saved = breakingPlate(3, PairGradientSource::Stored, CorrectionAfterBreak::Recomputed, 0.5, 1);
+    ASSERT_TRUE(saved.run(1.0, 80).ok());
+    auto const broken = brokenPairs(saved);
+    EXPECT_GT(broken.size(), 20u);
+    int mirrored = 0;
+    for (auto const& b : broken)
+        mirrored += std::get<2>(b) != 0;
+    EXPECT_GT(mirrored, 0) << "pairs to mirror ghosts break too";
+    auto reversed = breakingPlate(3, PairGradientSource::Stored, CorrectionAfterBreak::Recomputed, 0.5, 1, true, true);
+    ASSERT_NE(host(reversed.particles().gid)(0), host(saved.particles().gid)(0)) << "another storage order";
+    reversed.restoreState(saved.state());
+    EXPECT_EQ(reversed.brokenPairs(), saved.brokenPairs());
+    EXPECT_EQ(brokenPairs(reversed), broken);
+    EXPECT_EQ(reversed.state().pairMask, saved.state().pairMask);
 }
 
 TEST(TLSPH_SUITE(SolverPatch), PackedPairLoopsAgreeWithTheScalarLoops)
