@@ -187,10 +187,11 @@ TEST(TLSPH_SUITE(NeighborList), MortonOrderIsAPermutationThatImprovesLocality)
 TEST(TLSPH_SUITE(NeighborList), CellLineOrderIsTheLatticeOrderAndTheSameOnAnySubset)
 {
     // Two bodies listed shuffled together: a 7 x 5 x 4 lattice of spacing dx = 1e-3 at h = 1.2 dx
-    // (cells of 0.6 dx) and, overlapping it, a 3 x 3 x 2 lattice of spacing 3 dx at h = 1.5 (3 dx)
-    // (cells of 2.25 dx: the finer body's cells would split nothing here, its own keep it whole).
-    // The order must be body 0 in its lattice order, index x + 7 (y + 5 z), then body 1 in its
-    // own, 140 + x + 3 (y + 3 z).
+    // (cells of 0.6 dx) and, overlapping it, a 3 x 3 x 2 lattice of spacing 3 dx at h = 2 (3 dx)
+    // (cells of 3 dx, centred on its points), each point of it moved by up to 0.4 of its spacing:
+    // its own cells keep each of its lines whole, the finer body's cells (0.6 dx) would scatter
+    // them. The order must be body 0 in its lattice order, index x + 7 (y + 5 z), then body 1 in
+    // its own, 140 + x + 3 (y + 3 z).
     double const dx = 1e-3;
     std::vector<std::array<double, 3>> lattice;
     std::vector<int> latticeBody;
@@ -203,17 +204,21 @@ TEST(TLSPH_SUITE(NeighborList), CellLineOrderIsTheLatticeOrderAndTheSameOnAnySub
                 latticeBody.push_back(0);
                 latticeH.push_back(1.2 * dx);
             }
+    std::mt19937 gen(11);
+    std::uniform_real_distribution<double> coarseJitter(-1.2 * dx, 1.2 * dx);
     for (int z = 0; z < 2; ++z)
         for (int y = 0; y < 3; ++y)
             for (int x = 0; x < 3; ++x)
             {
-                lattice.push_back({0.2505 + 3 * x * dx, -0.4995 + 3 * y * dx, 3.0005 + 3 * z * dx});
+                // One spacing in from body 0's first point, the box's low corner (the cells' centres
+                // lie on the box's corner + k cell), so no jitter moves that corner.
+                lattice.push_back({0.25 + 3 * (x + 1) * dx + coarseJitter(gen), -0.5 + 3 * (y + 1) * dx + coarseJitter(gen),
+                                   3.0 + 3 * (z + 1) * dx + coarseJitter(gen)});
                 latticeBody.push_back(1);
-                latticeH.push_back(4.5 * dx);
+                latticeH.push_back(6.0 * dx);
             }
     std::vector<int> shuffle(lattice.size());
     std::iota(shuffle.begin(), shuffle.end(), 0);
-    std::mt19937 gen(11);
     std::shuffle(shuffle.begin(), shuffle.end(), gen);
     std::vector<std::array<double, 3>> pts;
     std::vector<int> body;
@@ -227,11 +232,19 @@ TEST(TLSPH_SUITE(NeighborList), CellLineOrderIsTheLatticeOrderAndTheSameOnAnySub
     auto const grid = tlsph::orderingGrid(pts, h, body);
     ASSERT_EQ(grid.cell.size(), 2u);
     EXPECT_DOUBLE_EQ(grid.cell[0], 0.6 * dx);
-    EXPECT_DOUBLE_EQ(grid.cell[1], 2.25 * dx);
+    EXPECT_DOUBLE_EQ(grid.cell[1], 3.0 * dx);
     auto const perm = tlsph::cellLineOrder(pts, body, grid);
     ASSERT_EQ(perm.size(), pts.size());
     for (std::size_t k = 0; k < perm.size(); ++k)
         EXPECT_EQ(shuffle[std::size_t(perm[k])], int(k)) << "place " << k;
+    // On the finer body's cells the jittered coarse lines do scatter (what the per-body cells avoid).
+    auto fine = grid;
+    fine.cell[1] = fine.cell[0];
+    auto const scattered = tlsph::cellLineOrder(pts, body, fine);
+    int misplaced = 0;
+    for (std::size_t k = 0; k < scattered.size(); ++k)
+        misplaced += shuffle[std::size_t(scattered[k])] != int(k);
+    EXPECT_GT(misplaced, 0);
     // Jittered points (ties within cells): on the whole problem's grid, every subset is in the
     // order the whole set has (what lets every rank order its particles as one rank would).
     std::uniform_real_distribution<double> u(-0.45 * dx, 0.45 * dx);

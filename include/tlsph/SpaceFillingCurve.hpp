@@ -3,16 +3,19 @@
 // neighbour gathers hit cache lines already loaded:
 // - mortonOrder: along a Morton (Z-order) curve (the partition's ranges: tlsph/Decomposition.hpp);
 // - cellLineOrder: by body, then by cells of about the body's spacing, x fastest, then y, then z
-//   (the order particles are stored in: tlsph/ParticleBuilder.hpp). On a lattice it is the lattice's own
-//   order: a row's neighbours lie on a few x-lines, each of which the pair loop reads as one
-//   forward stream that the hardware prefetcher follows; the Morton curve breaks those streams
-//   every few particles (perf/README.md: 9 % faster at 64,000 particles, 14 % at 512,000).
+//   (the order particles are stored in: tlsph/ParticleBuilder.hpp). On a lattice it is the
+//   lattice's own order: a row's neighbours lie on a few x-lines, each of which the pair loop
+//   reads as one forward stream that the hardware prefetcher follows; the Morton curve breaks
+//   those streams every few particles (perf/README.md: the step 10 % faster than in Morton order
+//   at 64,000 particles, 12 % at 512,000, 2 threads).
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -92,16 +95,34 @@ struct OrderingGrid
     std::vector<double> cell; // of body b: cell[b]
 };
 
+namespace Impl
+{
+// One body index (>= 0) per point, and one h per point where given.
+inline void checkOrderingInput(char const* what, std::size_t points, std::vector<int> const& body,
+                               std::vector<double> const* h)
+{
+    if (body.size() != points || (h && h->size() != points))
+        throw std::invalid_argument(std::string("tlsph::") + what + ": " + std::to_string(points) + " points, " +
+                                    std::to_string(body.size()) + " body indices" +
+                                    (h ? ", " + std::to_string(h->size()) + " smoothing lengths" : std::string()));
+    for (std::size_t i = 0; i < points; ++i)
+        if (body[i] < 0)
+            throw std::invalid_argument(std::string("tlsph::") + what + ": point " + std::to_string(i) +
+                                        " has body " + std::to_string(body[i]));
+}
+} // namespace Impl
+
 // The grid of the points' bounding box with the cells of each body half its smallest smoothing
 // length: at h <= 2 dx a cell is at most one spacing, so every lattice line has its own cells.
 inline OrderingGrid orderingGrid(std::vector<std::array<double, 3>> const& points, std::vector<double> const& h,
                                  std::vector<int> const& body)
 {
+    Impl::checkOrderingInput("orderingGrid", points.size(), body, &h);
     auto const box = boundingBox(points);
     OrderingGrid grid{box[0], box[1], {}};
-    for (std::size_t i = 0; i < points.size() && i < h.size() && i < body.size(); ++i)
+    for (std::size_t i = 0; i < points.size(); ++i)
     {
-        auto const b = std::size_t(std::max(0, body[i]));
+        auto const b = std::size_t(body[i]);
         if (b >= grid.cell.size())
             grid.cell.resize(b + 1, std::numeric_limits<double>::infinity());
         grid.cell[b] = std::min(grid.cell[b], 0.5 * h[i]);
@@ -116,11 +137,12 @@ inline OrderingGrid orderingGrid(std::vector<std::array<double, 3>> const& point
 inline std::vector<int> cellLineOrder(std::vector<std::array<double, 3>> const& points, std::vector<int> const& body,
                                       OrderingGrid const& grid)
 {
+    Impl::checkOrderingInput("cellLineOrder", points.size(), body, nullptr);
     using Key = std::tuple<int, std::int64_t, std::int64_t, std::int64_t, std::uint64_t>;
     double const cellsMax = 0x1p52; // exact in a double and an int64
     auto cellOf = [&](std::array<double, 3> const& p, int b, int d) -> std::int64_t
     {
-        double const cell = b >= 0 && std::size_t(b) < grid.cell.size() ? grid.cell[std::size_t(b)] : 0.0;
+        double const cell = std::size_t(b) < grid.cell.size() ? grid.cell[std::size_t(b)] : 0.0;
         if (!(cell > 0.0) || !(cell < std::numeric_limits<double>::infinity()))
             return 0;
         return std::int64_t(std::clamp(std::round((p[std::size_t(d)] - grid.lo[std::size_t(d)]) / cell), 0.0, cellsMax));
@@ -128,7 +150,7 @@ inline std::vector<int> cellLineOrder(std::vector<std::array<double, 3>> const& 
     std::vector<Key> keys(points.size());
     for (std::size_t i = 0; i < points.size(); ++i)
     {
-        int const b = i < body.size() ? body[i] : 0;
+        int const b = body[i];
         keys[i] = Key{b, cellOf(points[i], b, 2), cellOf(points[i], b, 1), cellOf(points[i], b, 0),
                       mortonCode(points[i], grid.lo, grid.hi)};
     }
