@@ -1,6 +1,6 @@
 // Perf harness: TL-SPH steps of a 3D elastic block as the particle count grows.
 //
-//   tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--peer]
+//   tlsph_perf [--particles N[,N...]] [--steps S] [--repeat R] [--threads T] [--peer]
 //              [--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar]
 //              [--order cells|morton|lattice] [--contact] [--mesh-fill TRIANGLES,PARTICLES]
 //   mpirun -np R tlsph_perf [--particles N[,N...]] ...   (the step on R ranks, one line per rank)
@@ -11,6 +11,9 @@
 // --contact: instead, the contact search frequency on a plate impact (a 16 x 16 x 4 steel flyer
 // at 200 m/s on a 26 x 26 x 6 aluminium target, 5080 particles, 3D): search every step against
 // a Verlet skin of 0.1, 0.25 and 0.5 dx, with the time per step of each part.
+//
+// --repeat R: each size measured R times from the same start, on a solver set up anew each time;
+// the CSV line takes the fastest pass, a comment line lists every pass and the median.
 //
 // --pair-loops scalar: the portable pair loops on the host too, for comparison with the packed
 // ones (tlsph/step/PackedPairSums.hpp), which the stored 3D step takes by default.
@@ -39,9 +42,12 @@
 
 #include <Kokkos_Core.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -221,7 +227,7 @@ void runRanks(long target, int steps, tlsph::PairGradientSource source, Problem 
 }
 #endif
 
-void runOne(long target, int steps, tlsph::PairGradientSource source, Problem problem, Layout layout)
+void runOne(long target, int steps, tlsph::PairGradientSource source, Problem problem, Layout layout, int repeat)
 {
     auto const pr = perfProblem(target, source, problem, layout);
     auto const& pb = pr.pb;
@@ -229,22 +235,37 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     auto const& s = pr.settings;
     bool const peer = problem == Problem::Peer;
     double const dx = 1e-3;
-    tlsph::Solver<MemSpace> solver(buildParticles<MemSpace>(pb, layout.order), {body}, s);
+    // --repeat R: the same S steps from the same start R times, each on a solver set up anew;
+    // the CSV line takes the fastest pass (this machine's runs spread by 3-5 %, at times by 40 %:
+    // perf/README.md), the line after it lists them all.
+    std::unique_ptr<tlsph::Solver<MemSpace>> built;
+    std::vector<double> passes;
+    for (int pass = 0; pass < repeat; ++pass)
+    {
+        built.reset(); // one solver's memory at a time
+        built = std::make_unique<tlsph::Solver<MemSpace>>(buildParticles<MemSpace>(pb, layout.order),
+                                                          std::vector<tlsph::BodyModel>{body}, s);
+        built->step(); // warm-up
+        ExecSpace().fence();
+        Kokkos::Timer timer;
+        // Counted by perf/counters (a Kokkos Tools library) when it is loaded: launches, fences,
+        // allocations and copies per step (of the first pass).
+        if (pass == 0)
+            Kokkos::Profiling::pushRegion(
+                fmt::format("tlsph::count:{}:plain TL step, {} particles", steps, built->particles().numOwned));
+        auto status = built->run(1e30, steps);
+        if (pass == 0)
+            Kokkos::Profiling::popRegion();
+        ExecSpace().fence();
+        passes.push_back(timer.seconds());
+        if (!status.ok())
+            fmt::print(stderr, "run stopped: {}\n", status.describe());
+    }
+    auto& solver = *built;
     long const n = solver.particles().numOwned;
     long const pairs = solver.referenceList().numPairsInRows();
     double const neighbourBuild = solver.timers().neighbors;
-    solver.step(); // warm-up
-    ExecSpace().fence();
-    Kokkos::Timer timer;
-    // Counted by perf/counters (a Kokkos Tools library) when it is loaded: launches, fences,
-    // allocations and copies per step.
-    Kokkos::Profiling::pushRegion(fmt::format("tlsph::count:{}:plain TL step, {} particles", steps, n));
-    auto status = solver.run(1e30, steps);
-    Kokkos::Profiling::popRegion();
-    ExecSpace().fence();
-    double const seconds = timer.seconds();
-    if (!status.ok())
-        fmt::print(stderr, "run stopped: {}\n", status.describe());
+    double const seconds = *std::min_element(passes.begin(), passes.end());
     // The same number of steps again with fenced phase timers, for the breakdown only.
     solver.setPhaseTiming(true);
     auto const t0 = solver.timers();
@@ -254,6 +275,13 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     double const ps = double(n) * steps / seconds;
     double const is = double(pairs) * steps / seconds;
     fmt::print("{},{:.2f},{},{:.4f},{:.4e},{:.4e}\n", n, double(pairs) / n, steps, seconds, ps, is);
+    if (repeat > 1)
+    {
+        std::vector<double> sorted = passes;
+        std::sort(sorted.begin(), sorted.end());
+        fmt::print("#   {} passes [s]: {:.4f}; fastest {:.4f}, median {:.4f}\n", repeat, fmt::join(passes, ", "),
+                   sorted.front(), sorted[sorted.size() / 2]);
+    }
 
     // The neighbour search alone (cell list + CSR count, scan, fill) on the reference positions.
     double searchTime = 0.0;
@@ -436,6 +464,7 @@ int main(int argc, char* argv[])
     std::vector<long> sizes = {1000, 8000, 64000, 216000, 1000000};
     int steps = 20;
     int threads = 0;
+    int repeat = 1;
     bool contact = false;
     std::vector<long> meshFill;
     auto source = tlsph::PairGradientSource::Automatic; // as the solver: stored on the host, recomputed on a GPU
@@ -458,6 +487,15 @@ int main(int argc, char* argv[])
             steps = std::stoi(next());
         else if (a == "--threads")
             threads = std::stoi(next());
+        else if (a == "--repeat")
+        {
+            repeat = std::stoi(next());
+            if (repeat < 1)
+            {
+                fmt::print(stderr, "tlsph_perf: --repeat needs a count of at least 1, not {}\n", repeat);
+                return 2;
+            }
+        }
         else if (a == "--contact")
             contact = true;
         else if (a == "--peer")
@@ -503,7 +541,7 @@ int main(int argc, char* argv[])
         }
         else if (a == "-h" || a == "--help")
         {
-            fmt::print("usage: tlsph_perf [--particles N[,N...]] [--steps S] [--threads T] [--peer] "
+            fmt::print("usage: tlsph_perf [--particles N[,N...]] [--steps S] [--repeat R] [--threads T] [--peer] "
                        "[--gradient stored|recomputed] [--slice-width C] [--pair-loops packed|scalar] [--order cells|morton|lattice] [--contact] "
                        "[--mesh-fill TRIANGLES,PARTICLES]\n");
             return 0;
@@ -547,7 +585,7 @@ int main(int argc, char* argv[])
         fmt::print("# triad bandwidth {:.1f} GB/s\n", triadBandwidth(20000000));
         fmt::print("particles,neighbours_per_particle,steps,seconds,particle_steps_per_second,interactions_per_second\n");
         for (long n : sizes)
-            runOne(n, steps, source, problem, layout);
+            runOne(n, steps, source, problem, layout, repeat);
     }
     Kokkos::finalize();
     return 0;
