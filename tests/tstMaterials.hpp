@@ -585,6 +585,53 @@ TEST(TLSPH_SUITE(Materials), JohnsonCookReturnMapSolvesTheConsistencyCondition)
             EXPECT_EQ(s(a, b), sIn(a, b));
 }
 
+// A hot point yields where q_trial crosses A theta(T), whatever the thermal exponent: the return
+// map's shortcut for m >= 1 (elastic below A (1 - T*) without the thermal pow) must not take a
+// point with m < 1, whose A theta = A (1 - T*^m) lies below A (1 - T*).
+TEST(TLSPH_SUITE(Materials), JohnsonCookHotPointYieldsAtATheta)
+{
+    Material const mat = namedMaterial("ofhc_copper");
+    double const G = mat.shearModulus(), dt = 2.0e-8;
+    for (double m : {mat.johnsonCook.m, 1.0, 0.5})
+    {
+        JohnsonCookStrength jc = mat.johnsonCook;
+        jc.m = m;
+        for (double T : {400.0, 800.0, 1200.0})
+        {
+            double const t = jc.homologousTemperature(T);
+            ASSERT_GT(t, 0.0);
+            ASSERT_LT(t, 1.0);
+            double const yieldAt = jc.A * jc.thermalFactor(T); // sigma_y at eps_p = 0, no rate
+            // Just below: elastic, nothing changed.
+            for (double q : {0.5 * yieldAt, (1.0 - 1e-9) * yieldAt})
+            {
+                Mat3 s = deviator(diag(-q * 2.0 / 3.0, q / 3.0, q / 3.0));
+                double sigmaY = -1.0;
+                EXPECT_EQ(jc.returnMap(s, G, 0.0, T, dt, 0.0, sigmaY), 0.0) << "m " << m << " T " << T;
+                EXPECT_EQ(sigmaY, 0.0);
+                EXPECT_NEAR(vonMisesHost(s), q, 1e-12 * q);
+            }
+            // Just above, and (m < 1) between A theta and A (1 - T*): plastic, on the yield surface.
+            std::vector<double> above = {(1.0 + 1e-6) * yieldAt};
+            if (m < 1.0)
+            {
+                ASSERT_LT(yieldAt, jc.A * (1.0 - t));
+                above.push_back(0.5 * (yieldAt + jc.A * (1.0 - t)));
+            }
+            for (double q : above)
+            {
+                Mat3 s = deviator(diag(-q * 2.0 / 3.0, q / 3.0, q / 3.0));
+                double sigmaY = 0.0;
+                double const x = jc.returnMap(s, G, 0.0, T, dt, 0.0, sigmaY);
+                EXPECT_GT(x, 0.0) << "m " << m << " T " << T << " q / (A theta) " << q / yieldAt;
+                double const sy = jc.flowStress(x, x / dt, T);
+                EXPECT_NEAR(q - 3.0 * G * x, sy, 1e-10 * q) << "m " << m << " T " << T;
+                EXPECT_NEAR(vonMisesHost(s), sigmaY, 1e-10 * q);
+            }
+        }
+    }
+}
+
 // Uniaxial strain compression of OFHC copper at 1e4/s to eps 0.5: every step satisfies the
 // JC consistency condition q_trial - 3G d eps_p = sigma_y(eps_p, d eps_p/dt, T_start) and the
 // temperature rise equals beta * sum sigma_eq d eps_p / (rho c_v), both evaluated from the

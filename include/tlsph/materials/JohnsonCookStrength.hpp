@@ -85,8 +85,13 @@ struct JohnsonCookStrength
                                             double& sigmaY) const
     {
         double const q = vonMises(s);
-        double const theta = thermalFactor(T);
         sigmaY = 0.0;
+        // For m >= 1, theta = 1 - T*^m >= 1 - T* (T* in [0, 1]; a pow rounds T*^m to at most T*),
+        // so below A (1 - T*) the step is elastic without the thermal pow: a heated point that
+        // unloads (the Taylor bar's foot after impact) skips it, with the same result.
+        if (m >= 1.0 && q <= A * (1.0 - homologousTemperature(T)))
+            return 0.0;
+        double const theta = thermalFactor(T);
         if (q <= A * theta)
             return 0.0; // below the initial yield stress: elastic without the hardening's pow
         if (theta <= 0.0)
