@@ -236,8 +236,8 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     bool const peer = problem == Problem::Peer;
     double const dx = 1e-3;
     // --repeat R: the same S steps from the same start R times, each on a solver set up anew;
-    // the CSV line takes the fastest pass (this machine's runs spread by 3-5 %, at times by 40 %:
-    // perf/README.md), the line after it lists them all.
+    // the CSV line takes the fastest pass (a shared or virtual machine's runs can spread by several
+    // percent: perf/README.md), the line after it lists them all.
     std::unique_ptr<tlsph::Solver<MemSpace>> built;
     std::vector<double> passes;
     for (int pass = 0; pass < repeat; ++pass)
@@ -552,6 +552,13 @@ int main(int argc, char* argv[])
             return 2;
         }
     }
+#ifdef TLSPH_HAVE_MPI
+    if (ranks && repeat > 1)
+    {
+        fmt::print(stderr, "tlsph_perf: --repeat is for one rank (the many-rank run measures one pass)\n");
+        return 2;
+    }
+#endif
     tlsph::initializeKokkos(threads);
     {
         fmt::print("# tlsph perf: {} with concurrency {}\n", ExecSpace::name(), tlsph::concurrency(ExecSpace()));
