@@ -2,12 +2,15 @@
 #include "SolverSetup.hpp"
 #include "TestHelpers.hpp"
 
+#include <tlsph/step/PackedPairSums.hpp>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <random>
 #include <set>
 #include <tuple>
+#include <vector>
 
 namespace
 {
@@ -534,6 +537,44 @@ TEST(TLSPH_SUITE(SolverPatch), SavedBrokenPairsRestoreOnAnotherParticleOrder)
     EXPECT_EQ(reversed.brokenPairs(), saved.brokenPairs());
     EXPECT_EQ(brokenPairs(reversed), broken);
     EXPECT_EQ(reversed.state().pairMask, saved.state().pairMask);
+}
+
+TEST(TLSPH_SUITE(SolverPatch), KinematicsBlocksLieInTheirOwnChunksForceBlocks)
+{
+    // The packed loops' storage (tlsph/step/PackedPairSums.hpp) holds a force block of 24 values
+    // per particle; the kinematics blocks of 9 values share it. Each particle's kinematics block
+    // must lie inside the force blocks of its own chunk of 2^shift particles (the chunk a thread
+    // packs in the force also gets its kinematics blocks from that thread), the blocks must not
+    // overlap, and the 4-wide load at v (one value past it) must stay inside the storage, the
+    // padding included. Counted by hand for each particle of a few sizes and chunks.
+    constexpr int F = NeighbourBlock::size, K = KinematicsBlock::size;
+    for (int shift : {0, 1, 7, 9, 12})
+    {
+        int const C = 1 << shift;
+        for (int n : {1, C - 1, C, C + 1, 5 * C + 17, 64000})
+        {
+            if (n < 1)
+                continue;
+            std::vector<char> used(std::size_t(F) * n + NeighbourBlock::padding, 0);
+            for (int j = 0; j < n; ++j)
+            {
+                long const chunkBegin = long(F) * C * (j / C);
+                long const chunkEnd = long(F) * std::min(long(C) * (j / C + 1), long(n));
+                long const at = long(KinematicsBlock::offset(j, shift));
+                ASSERT_GE(at, chunkBegin) << "particle " << j << " of " << n << ", chunks of " << C;
+                ASSERT_LE(at + K, chunkEnd) << "particle " << j << " of " << n << ", chunks of " << C;
+                ASSERT_LE(at + KinematicsBlock::v + 4, long(used.size())) << "particle " << j << " of " << n;
+                for (int k = 0; k < K; ++k)
+                    ASSERT_EQ(used[std::size_t(at + k)]++, 0) << "particle " << j << " of " << n << " overlaps";
+            }
+        }
+    }
+    // The chunks follow the range policies' chunk size: the largest power of two not above it.
+    EXPECT_EQ(KinematicsBlock::chunkShift(1), 0);
+    EXPECT_EQ(KinematicsBlock::chunkShift(3), 1);
+    EXPECT_EQ(KinematicsBlock::chunkShift(512), 9);
+    EXPECT_EQ(KinematicsBlock::chunkShift(4096), 12);
+    EXPECT_EQ(KinematicsBlock::chunkShift(5000), 12);
 }
 
 TEST(TLSPH_SUITE(SolverPatch), PackedPairLoopsAgreeWithTheScalarLoops)

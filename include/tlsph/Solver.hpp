@@ -322,6 +322,7 @@ class Solver
     // The force's neighbour blocks (Q, x, X, F per particle, ghosts included), where it takes the
     // packed pair sums (packedForce()); empty otherwise.
     Kokkos::View<double*, MemorySpace> neighbourBlocks_;
+    int kinematicsChunkShift_ = 0; // the kinematics blocks' chunks in neighbourBlocks_: 2^shift particles
     bool shepardTerm_ = false;
     StepFlags<MemorySpace> flags_;
     mutable int timeStepParticle_ = -1; // the particle that set the last CFL step

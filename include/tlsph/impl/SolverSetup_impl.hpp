@@ -221,6 +221,10 @@ void Solver<MemorySpace>::setup()
     if (packedForce()) // zeroed: the padding, read by the unused fourth lane of the last loads, is defined
         neighbourBlocks_ = Kokkos::View<double*, MemorySpace>(
             "tlsph::Solver::neighbourBlocks", std::size_t(NeighbourBlock::size) * p_.numTotal() + NeighbourBlock::padding);
+    // The kinematics blocks' chunks: those in which the step's range loops over the owned
+    // particles reach the threads (tlsph/step/PackedPairSums.hpp).
+    kinematicsChunkShift_ =
+        KinematicsBlock::chunkShift(long(Kokkos::RangePolicy<execution_space>(space, 0, p_.numOwned).chunk_size()));
     reverse_ = Kokkos::View<PairIndex*, MemorySpace>(); // nothing needs the reverse pairs after the pre-cracks
 
     auto const [count, first] = countSingular(space, grad_, p_.numOwned); // each particle once over the ranks

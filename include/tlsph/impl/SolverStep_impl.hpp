@@ -41,7 +41,10 @@ void Solver<MemorySpace>::kickDrift(double dt, double t, double* maxMove2)
         for (int c = 0; c < 3; ++c)
             k.bodyForce[c] = settings_.bodyForce[c];
         if (Dim == 3 && neighbourBlocks_.extent(0) > 0)
+        {
             k.kinematicsBlocks = neighbourBlocks_.data();
+            k.kinematicsChunkShift = kinematicsChunkShift_;
+        }
         Kokkos::RangePolicy<execution_space> policy(execution_space(), 0, p_.numOwned);
         if (maxMove2)
         {
@@ -113,8 +116,9 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt, bool movedBlocks)
                         int const first = movedBlocks ? p_.numOwned : 0; // else the kick-drift's
                         if (first < p_.numTotal())
                             packKinematicsBlocks(execution_space(), first, p_.numTotal(), p_.X, p_.u, p_.v,
-                                                 neighbourBlocks_);
+                                                 neighbourBlocks_, kinematicsChunkShift_);
                         k.neighbourBlocks = neighbourBlocks_.data();
+                        k.kinematicsChunkShift = kinematicsChunkShift_;
                     }
                 if constexpr (decltype(cohesiveTag)::value)
                 {
@@ -244,7 +248,7 @@ std::pair<Kokkos::MinLoc<double, int>::value_type, int> Solver<MemorySpace>::for
                 if constexpr (decltype(f)::packable)
                     if (neighbourBlocks_.extent(0) > 0)
                     {
-                        packNeighbourBlocks(execution_space(), p_.numTotal(), stressQ_, p_.x, p_.X, p_.F,
+                        packNeighbourBlocks(execution_space(), p_.numOwned, p_.numTotal(), stressQ_, p_.x, p_.X, p_.F,
                                             anyHourglass_, neighbourBlocks_);
                         f.neighbourBlocks = neighbourBlocks_.data();
                     }

@@ -24,6 +24,7 @@ struct KickDrift
     // The packed pair loops' kinematics blocks (tlsph/step/PackedPairSums.hpp), written here for
     // the particles moved; null where the kinematics takes the portable loop.
     double* kinematicsBlocks = nullptr;
+    int kinematicsChunkShift = 0;
     double dt = 0.0, halfDt = 0.0, ramp = 1.0;
     double bodyForce[3] = {0.0, 0.0, 0.0};
 
@@ -50,7 +51,7 @@ struct KickDrift
             x(i, c) += dt * vc;
             u(i, c) = x(i, c) - X(i, c);
             if (kinematicsBlocks != nullptr)
-                storeKinematicsBlock(kinematicsBlocks, i, c, X(i, c), u(i, c), vc);
+                storeKinematicsBlock(kinematicsBlocks, kinematicsChunkShift, i, c, X(i, c), u(i, c), vc);
             work += dt * m * bodyForce[c] * vc;
         }
         externalWork(i) += work;

@@ -56,6 +56,7 @@ struct KinematicsStress
     // Host, compressed rows, stored kernel, 3D: the kinematics' blocks for the packed pair sums
     // (tlsph/step/PackedPairSums.hpp); null: the scalar loop.
     double const* neighbourBlocks = nullptr;
+    int kinematicsChunkShift = 0; // their layout (tlsph/step/PackedPairSums.hpp)
 
     static constexpr bool packable = Dim == 3 && !Cohesive && std::is_same<Gradient, StoredKernel<3, MemorySpace>>::value;
 
@@ -110,7 +111,8 @@ struct KinematicsStress
         if constexpr (packable)
             if (neighbourBlocks != nullptr)
             {
-                packedKinematicsSums(i, rows.begin(i), end, indices.data, grad.slope.data, neighbourBlocks, H, Hd);
+                packedKinematicsSums(i, rows.begin(i), end, indices.data, grad.slope.data, neighbourBlocks,
+                                     kinematicsChunkShift, H, Hd);
                 packed = true;
             }
 #endif

@@ -37,27 +37,35 @@ struct NeighbourBlock
     static constexpr int size = 24, Q = 0, x = 9, X = 12, F = 15, padding = 4;
 };
 
-// Fills the blocks of particles [0, count) (owned, halo and mirror ghosts: every index a row may
-// hold) from the arrays the step keeps; F only where some body has hourglass control.
+// Fills the blocks of particles [0, total) (owned, halo and mirror ghosts: every index a row may
+// hold) from the arrays the step keeps; F only where some body has hourglass control. The loop
+// runs over the owned particles, as the kick-drift does, so that each thread packs the blocks of
+// the particles it moves (see KinematicsBlock); iteration j also packs the ghosts owned + j,
+// owned + j + owned, ... (the ghosts' kinematics blocks come from another loop,
+// packKinematicsBlocks: their chunks may be written by two threads, the owned ones are not).
 template <class ExecSpace, class MemorySpace>
-void packNeighbourBlocks(ExecSpace const& space, int count, DenseTensors<double const> Q, DenseVectors<double const> x,
-                         DenseVectors<double const> X, DenseTensors<double const> F, bool withF,
-                         Kokkos::View<double*, MemorySpace> const& blocks)
+void packNeighbourBlocks(ExecSpace const& space, int owned, int total, DenseTensors<double const> Q,
+                         DenseVectors<double const> x, DenseVectors<double const> X, DenseTensors<double const> F,
+                         bool withF, Kokkos::View<double*, MemorySpace> const& blocks)
 {
     double* const out = blocks.data();
+    int const stride = owned > 0 ? owned : total;
     Kokkos::parallel_for(
-        "tlsph::packNeighbourBlocks", Kokkos::RangePolicy<ExecSpace>(space, 0, count), KOKKOS_LAMBDA(int j) {
-            double* const b = out + PairIndex(NeighbourBlock::size) * j;
-            for (int c = 0; c < 9; ++c) // column b = c / 3, row a = c % 3
+        "tlsph::packNeighbourBlocks", Kokkos::RangePolicy<ExecSpace>(space, 0, stride), KOKKOS_LAMBDA(int first) {
+            for (int j = first; j < total; j += stride)
             {
-                b[NeighbourBlock::Q + c] = Q(j, c % 3, c / 3);
-                if (withF) // read only by the hourglass term
-                    b[NeighbourBlock::F + c] = F(j, c % 3, c / 3);
-            }
-            for (int c = 0; c < 3; ++c)
-            {
-                b[NeighbourBlock::x + c] = x(j, c);
-                b[NeighbourBlock::X + c] = X(j, c);
+                double* const b = out + PairIndex(NeighbourBlock::size) * j;
+                for (int c = 0; c < 9; ++c) // column b = c / 3, row a = c % 3
+                {
+                    b[NeighbourBlock::Q + c] = Q(j, c % 3, c / 3);
+                    if (withF) // read only by the hourglass term
+                        b[NeighbourBlock::F + c] = F(j, c % 3, c / 3);
+                }
+                for (int c = 0; c < 3; ++c)
+                {
+                    b[NeighbourBlock::x + c] = x(j, c);
+                    b[NeighbourBlock::X + c] = X(j, c);
+                }
             }
         });
 }
@@ -66,16 +74,50 @@ void packNeighbourBlocks(ExecSpace const& space, int count, DenseTensors<double 
 // 0, 3 and 6 of its 9 values, as densely as the three arrays they come from (a pair loop over
 // wider blocks misses the cache more: measured). A 4-wide load at u or v reads one value past
 // them (the next field or block, or the storage's padding): that lane is never used.
+//
+// Where they lie: the particles in chunks of 2^shift, each chunk's kinematics blocks at the start
+// of its own force blocks' storage. The two kernels that write the storage, the force's pack and
+// the kick-drift, are parallel_for range loops over the owned particles. Kokkos 3.4's OpenMP
+// backend hands such a range to the threads in whole chunks of the policy's chunk size (a power of
+// two), as Kokkos 4 does with compilers other than GCC (round robin); the solver takes that size
+// for the layout's chunks (KinematicsBlock::chunkShift). So the thread that packs a chunk's force
+// blocks also writes its kinematics blocks, and no thread writes lines that another core holds
+// dirty. (Kokkos 4 with GCC splits a parallel_for evenly, OpenMP's plain static schedule: then
+// the one chunk that each boundary between two threads cuts may be written by both.)
+// Packed densely from the start of the storage, particle j's kinematics block lay in the force
+// block of particle 3j/8: on 2 threads the second thread's kick-drift wrote into what the first
+// had packed and read in the force, which made it 3 times slower at 64,000 particles when the two
+// cores share no cache. Chunks of 128 particles, not the policy's, cost the kick-drift 40 % at
+// 512,000: short runs stream worse. Measured in perf/README.md.
 struct KinematicsBlock
 {
     static constexpr int size = 9, X = 0, u = 3, v = 6;
+
+    // 24 C k + 9 (j - C k) for j in chunk k = j >> shift, written as 9 j + 15 C k: no multiply by a
+    // run-time value in the pair loop (that form cost the kinematics 10 %).
+    KOKKOS_INLINE_FUNCTION static PairIndex offset(int j, int shift)
+    {
+        int const chunkStart = j & ~((1 << shift) - 1);
+        return PairIndex(size) * j + PairIndex(NeighbourBlock::size - size) * chunkStart;
+    }
+
+    // The chunks' shift for a range policy's chunk size (the largest power of two not above it).
+    static int chunkShift(long chunkSize)
+    {
+        int shift = 0;
+        while (shift < 30 && (2L << shift) <= chunkSize)
+            ++shift;
+        return shift;
+    }
 };
+static_assert(KinematicsBlock::size <= NeighbourBlock::size, "a chunk's kinematics blocks fit in its force blocks");
 
 // Component c of particle j's kinematics block (the kick-drift writes the owned particles' blocks
 // as it moves them: tlsph/step/KickDrift.hpp).
-KOKKOS_INLINE_FUNCTION void storeKinematicsBlock(double* blocks, int j, int c, double X, double u, double v)
+KOKKOS_INLINE_FUNCTION void storeKinematicsBlock(double* blocks, int shift, int j, int c, double X, double u,
+                                                 double v)
 {
-    double* const b = blocks + PairIndex(KinematicsBlock::size) * j;
+    double* const b = blocks + KinematicsBlock::offset(j, shift);
     b[KinematicsBlock::X + c] = X;
     b[KinematicsBlock::u + c] = u;
     b[KinematicsBlock::v + c] = v;
@@ -86,13 +128,13 @@ KOKKOS_INLINE_FUNCTION void storeKinematicsBlock(double* blocks, int j, int c, d
 template <class ExecSpace, class MemorySpace>
 void packKinematicsBlocks(ExecSpace const& space, int begin, int end, DenseVectors<double const> X,
                           DenseVectors<double const> u, DenseVectors<double const> v,
-                          Kokkos::View<double*, MemorySpace> const& blocks)
+                          Kokkos::View<double*, MemorySpace> const& blocks, int shift)
 {
     double* const out = blocks.data();
     Kokkos::parallel_for(
         "tlsph::packKinematicsBlocks", Kokkos::RangePolicy<ExecSpace>(space, begin, end), KOKKOS_LAMBDA(int j) {
             for (int c = 0; c < 3; ++c)
-                storeKinematicsBlock(out, j, c, X(j, c), u(j, c), v(j, c));
+                storeKinematicsBlock(out, shift, j, c, X(j, c), u(j, c), v(j, c));
         });
 }
 
@@ -109,11 +151,11 @@ typedef double Double4 __attribute__((vector_size(32)));
 // sum keeps the scalar loop's order, so the results are its bits. Broken pairs (index < 0) and the
 // self pair contribute nothing.
 inline void packedKinematicsSums(int i, PairIndex begin, PairIndex end, LocalIndex const* indices,
-                                 double const* slope, double const* blocks, double (&H)[3][3], double (&Hd)[3][3])
+                                 double const* slope, double const* blocks, int shift, double (&H)[3][3],
+                                 double (&Hd)[3][3])
 {
     using Impl::Double4;
-    constexpr int B = KinematicsBlock::size;
-    double const* const own = blocks + PairIndex(B) * i;
+    double const* const own = blocks + KinematicsBlock::offset(i, shift);
     double Xi[3];
     Double4 ui, vi;
     for (int a = 0; a < 3; ++a)
@@ -127,7 +169,7 @@ inline void packedKinematicsSums(int i, PairIndex begin, PairIndex end, LocalInd
         if (j < 0 || j == i)
             continue;
         double const s = slope[p];
-        double const* const other = blocks + PairIndex(B) * j;
+        double const* const other = blocks + KinematicsBlock::offset(j, shift);
         Double4 uj, vj;
         __builtin_memcpy(&uj, other + KinematicsBlock::u, sizeof(Double4));
         __builtin_memcpy(&vj, other + KinematicsBlock::v, sizeof(Double4));
