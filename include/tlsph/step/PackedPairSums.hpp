@@ -11,9 +11,9 @@
 // components: a column of Q_J, F_J, or x_J, X_J, u_J, v_J is one 4-wide load (its fourth lane
 // reads the next value and is never used), so that Q_J gradW is three multiply-adds, the
 // kinematics' outer products (u_J - u_I) (outer) gradW one multiply-add per column. Pairs stay in
-// the scalar loop's order and every sum its operations: the results are the scalar loop's to
-// round-off (the same bits where the compiler contracts both alike; tests/tstSolverPatch.hpp
-// compares them). Measured against transposing four pairs' blocks (GROMACS' and LAMMPS-INTEL's
+// the scalar loop's order and every sum its operations (but for the hourglass weight, divided by
+// |x_IJ|^2 before the stretch is formed): the results are the scalar loop's to round-off
+// (tests/tstSolverPatch.hpp compares them). Measured against transposing four pairs' blocks (GROMACS' and LAMMPS-INTEL's
 // layout) and against gathers: perf/README.md, "packed pair loops".
 //
 // Written with the GCC / Clang vector extensions (no intrinsics): the compiler lowers them to AVX2
@@ -229,11 +229,15 @@ inline void packedPairSums(int i, PairIndex begin, PairIndex end, LocalIndex con
             double const rc2 = xc[0] * xc[0] + xc[1] * xc[1] + xc[2] * xc[2];
             if (rc2 <= 0.0)
                 continue;
+            // Divided before the stretch is formed, so that the division overlaps the F_J loads
+            // and products instead of ending the pair's chain (the force-kick 3 % faster than
+            // hgWeight (delta / rc2); the results differ from that order by round-off).
+            double const w = hgWeight[p] / rc2;
             Double4 eps = -2.0 * xc;
             for (int b = 0; b < 3; ++b)
                 eps += (Fi[b] + load(other + NeighbourBlock::F + 3 * b)) * d[b];
             double const delta = eps[0] * xc[0] + eps[1] * xc[1] + eps[2] * xc[2];
-            hs += (hgWeight[p] * (delta / rc2)) * xc;
+            hs += (w * delta) * xc;
         }
     }
     for (int c = 0; c < 3; ++c)
