@@ -44,12 +44,18 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#if defined(KOKKOS_ENABLE_OPENMP)
+#include <omp.h>
+#endif
+
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <memory>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace
@@ -75,6 +81,46 @@ double triadBandwidth(long n)
         best = std::max(best, 24.0 * n / t.seconds() / 1e9);
     }
     return best;
+}
+
+// The round trip of one cache line between the first two threads of Kokkos' OpenMP backend, in
+// ns: the same OpenMP runtime and binding as the step's kernels, 200,000 trips of an atomic
+// counter. Cores that share a cache answer in about 100 ns, cores on two dies in 300 ns or more;
+// on a virtual machine whose vCPUs move between such placements this tells which one a run got
+// (perf/README.md). Negative where there is no second host thread.
+double coreRoundTripNs()
+{
+#if defined(KOKKOS_ENABLE_OPENMP)
+    if (!std::is_same<Kokkos::DefaultHostExecutionSpace, Kokkos::OpenMP>::value ||
+        tlsph::concurrency(Kokkos::DefaultHostExecutionSpace()) < 2)
+        return -1.0;
+    constexpr int trips = 200000;
+    alignas(64) std::atomic<int> turn{0};
+    double seconds = -1.0;
+#pragma omp parallel num_threads(2)
+    {
+        int const me = omp_get_thread_num(); // 0 answers odd turns' requests, 1 even ones
+        Kokkos::Timer timer;
+        for (int k = 0; k < trips; ++k)
+        {
+            int const mine = 2 * k + me;
+            while (turn.load(std::memory_order_acquire) != mine)
+            {
+            }
+            turn.store(mine + 1, std::memory_order_release);
+        }
+        if (me == 0)
+        {
+            while (turn.load(std::memory_order_acquire) != 2 * trips)
+            {
+            }
+            seconds = timer.seconds();
+        }
+    }
+    return seconds * 1e9 / trips;
+#else
+    return -1.0;
+#endif
 }
 
 template <class View>
@@ -590,6 +636,8 @@ int main(int argc, char* argv[])
         }
 #endif
         fmt::print("# triad bandwidth {:.1f} GB/s\n", triadBandwidth(20000000));
+        if (double const trip = coreRoundTripNs(); trip > 0.0)
+            fmt::print("# core-to-core round trip (threads 0 and 1) {:.0f} ns\n", trip);
         fmt::print("particles,neighbours_per_particle,steps,seconds,particle_steps_per_second,interactions_per_second\n");
         for (long n : sizes)
             runOne(n, steps, source, problem, layout, repeat);
