@@ -55,6 +55,7 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <type_traits>
 #include <vector>
 
@@ -84,40 +85,53 @@ double triadBandwidth(long n)
 }
 
 // The round trip of one cache line between the first two threads of Kokkos' OpenMP backend, in
-// ns: the same OpenMP runtime and binding as the step's kernels, 200,000 trips of an atomic
-// counter. Cores that share a cache answer in about 100 ns, cores on two dies in 300 ns or more;
-// on a virtual machine whose vCPUs move between such placements this tells which one a run got
-// (perf/README.md). Negative where there is no second host thread.
+// ns: the same OpenMP runtime and binding as the step's kernels, up to 200,000 trips of an atomic
+// counter (at most about half a second: threads that share one CPU hand over at the scheduler's
+// pace). Cores that share a cache answer in about 100 ns, cores on two dies in 300 ns or more; on
+// a virtual machine whose vCPUs move between such placements this tells which one a run got
+// (perf/README.md). Negative where there is no second host thread or CPU.
 double coreRoundTripNs()
 {
 #if defined(KOKKOS_ENABLE_OPENMP)
     if (!std::is_same<Kokkos::DefaultHostExecutionSpace, Kokkos::OpenMP>::value ||
-        tlsph::concurrency(Kokkos::DefaultHostExecutionSpace()) < 2)
+        tlsph::concurrency(Kokkos::DefaultHostExecutionSpace()) < 2 || std::thread::hardware_concurrency() < 2)
         return -1.0;
-    constexpr int trips = 200000;
-    alignas(64) std::atomic<int> turn{0};
+    constexpr int maxTrips = 200000;
+    constexpr int stop = -1;
+    alignas(64) std::atomic<int> turn{0}; // thread 0 sets 2k + 1, thread 1 answers 2k + 2
     double seconds = -1.0;
+    int trips = 0;
 #pragma omp parallel num_threads(2)
     {
-        int const me = omp_get_thread_num(); // 0 answers odd turns' requests, 1 even ones
-        Kokkos::Timer timer;
-        for (int k = 0; k < trips; ++k)
+        if (omp_get_thread_num() == 1)
         {
-            int const mine = 2 * k + me;
-            while (turn.load(std::memory_order_acquire) != mine)
+            for (int k = 0;; ++k)
             {
+                int t = 0;
+                while ((t = turn.load(std::memory_order_acquire)) != 2 * k + 1 && t != stop)
+                {
+                }
+                if (t == stop)
+                    break;
+                turn.store(2 * k + 2, std::memory_order_release);
             }
-            turn.store(mine + 1, std::memory_order_release);
         }
-        if (me == 0)
+        else if (omp_get_num_threads() >= 2) // the runtime may give fewer threads than asked
         {
-            while (turn.load(std::memory_order_acquire) != 2 * trips)
+            Kokkos::Timer timer;
+            while (trips < maxTrips && (trips % 64 != 0 || timer.seconds() < 0.5))
             {
+                turn.store(2 * trips + 1, std::memory_order_release);
+                while (turn.load(std::memory_order_acquire) != 2 * trips + 2)
+                {
+                }
+                ++trips;
             }
             seconds = timer.seconds();
+            turn.store(stop, std::memory_order_release);
         }
     }
-    return seconds * 1e9 / trips;
+    return trips > 0 ? seconds * 1e9 / trips : -1.0;
 #else
     return -1.0;
 #endif
