@@ -91,7 +91,14 @@ struct ParticleStress
         else
         {
             Pn = eff * cofactor(Fn); // J sigma F^-T
-            de = 0.5 * dt / r0 * ddot(loadTensor(P, i) + Pn, Fd);
+            // ddot(P^n + P^n+1, Fd) term by term from the view (the same operations in the same
+            // order): a Mat3 of P^n + P^n+1 on the stack, read back whole, stalled the forwarding
+            // of the stores that had just written it.
+            double work = 0.0;
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b)
+                    work += (P(i, a, b) + Pn(a, b)) * Fd(a, b);
+            de = 0.5 * dt / r0 * work;
         }
         energy(i) += de;
         viscousWork(i) += dt * q * (-trd) * mass(i) / rhoNew;
