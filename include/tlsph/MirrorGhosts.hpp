@@ -163,6 +163,7 @@ void refreshGhostTensorVector(MirrorGhosts<MemorySpace> const& ghosts, TensorVie
     int const n = ghosts.numSources;
     auto source = ghosts.source;
     auto refl = ghosts.reflection;
+    bool const withV = v.extent(0) > 0; // an empty v (no Shepard term's r) is skipped
     Kokkos::parallel_for(
         "tlsph::MirrorGhosts::refreshTensorVector", Kokkos::RangePolicy<exec>(0, ghosts.numGhost),
         KOKKOS_LAMBDA(int k) {
@@ -170,7 +171,8 @@ void refreshGhostTensorVector(MirrorGhosts<MemorySpace> const& ghosts, TensorVie
             double const odd = (m & oddPlanes) ? -1.0 : 1.0;
             for (int a = 0; a < 3; ++a)
             {
-                v(g, a) = odd * Impl::mirrorSign(m, a) * v(s, a);
+                if (withV)
+                    v(g, a) = odd * Impl::mirrorSign(m, a) * v(s, a);
                 for (int b = 0; b < 3; ++b)
                     T(g, a, b) = odd * Impl::mirrorSign(m, a) * Impl::mirrorSign(m, b) * T(s, a, b);
             }

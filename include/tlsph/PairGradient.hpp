@@ -113,7 +113,7 @@ struct FactoredGradient
     {
         for (int b = 0; b < Dim; ++b)
         {
-            g[b] = -w * c(i, b);
+            g[b] = shepardTerm ? -w * c(i, b) : 0.0; // c is empty without a Shepard term
             for (int k = 0; k < Dim; ++k)
                 g[b] += A(i, k, b) * q.gw[k];
         }
@@ -218,11 +218,13 @@ void fillPairKernel(ExecSpace const& space, FactoredGradient<Dim, MemorySpace> c
         });
 }
 
-// Q_I = P_I A_I^T and r_I = P_I c_I of particle i: what the factored variational force reads.
+// Q_I = P_I A_I^T and r_I = P_I c_I of particle i: what the factored variational force reads
+// (r_I only where it is kept: an empty r, and c, without a Shepard term).
 template <class StressView, class AView, class CView, class QView, class RView>
 KOKKOS_INLINE_FUNCTION void factorStress(int i, StressView const& P, AView const& A, CView const& c, QView const& Q,
                                          RView const& r)
 {
+    bool const withR = r.extent(0) > 0;
     for (int a = 0; a < 3; ++a)
     {
         double ra = 0.0;
@@ -232,9 +234,11 @@ KOKKOS_INLINE_FUNCTION void factorStress(int i, StressView const& P, AView const
             for (int k = 0; k < 3; ++k)
                 q += P(i, a, k) * A(i, b, k);
             Q(i, a, b) = q;
-            ra += P(i, a, b) * c(i, b);
+            if (withR)
+                ra += P(i, a, b) * c(i, b);
         }
-        r(i, a) = ra;
+        if (withR)
+            r(i, a) = ra;
     }
 }
 
@@ -251,6 +255,7 @@ void factorRowCorrections(Gradient const& grad, BodyView const& body, OptionsVie
     auto gS = grad.gradShepard;
     auto B = grad.B;
     int const selectable = int(selected.extent(0));
+    bool const withC = c.extent(0) > 0; // else no body takes a Shepard term: c is zero
     Kokkos::parallel_for(
         "tlsph::PairGradient::factorRows", Kokkos::RangePolicy<exec>(exec(), 0, A.extent(0)), KOKKOS_LAMBDA(int i) {
             if (i < selectable && selected(i) != 1)
@@ -268,7 +273,8 @@ void factorRowCorrections(Gradient const& grad, BodyView const& body, OptionsVie
                     A(i, a, b) = B(i, a, b) / s;
                     ca += B(i, b, a) * gS(i, b);
                 }
-                c(i, a) = gradTerm ? ca / (s * s) : 0.0;
+                if (withC)
+                    c(i, a) = gradTerm ? ca / (s * s) : 0.0;
             }
         });
 }

@@ -316,7 +316,8 @@ class Solver
     Kokkos::View<double*, MemorySpace> pairSlope_, pairValue_, hourglassWeight_;
     Kokkos::View<GradientOptions*, MemorySpace> gradientOptions_; // per body
     // Total Lagrangian rows (ghosts included): A_I, c_I of the factored form, and
-    // Q_I = P_I A_I^T, r_I = P_I c_I of the last stress (tlsph/PairGradient.hpp).
+    // Q_I = P_I A_I^T, r_I = P_I c_I of the last stress (tlsph/PairGradient.hpp); c_I and r_I
+    // empty where no body takes a Shepard term (shepardTerm_).
     Kokkos::View<double* [3][3], MemorySpace> rowA_, stressQ_;
     Kokkos::View<double* [3], MemorySpace> rowC_, stressR_;
     // The force's neighbour blocks (Q, x, X, F per particle, ghosts included), where it takes the

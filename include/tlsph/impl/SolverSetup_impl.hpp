@@ -192,9 +192,12 @@ void Solver<MemorySpace>::setup()
     if (!anyUpdatedLagrangian_)
     {
         rowA_ = Kokkos::View<double* [3][3], MemorySpace>("tlsph::Solver::rowA", nt);
-        rowC_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Solver::rowC", nt);
         stressQ_ = Kokkos::View<double* [3][3], MemorySpace>("tlsph::Solver::stressQ", nt);
-        stressR_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Solver::stressR", nt);
+        // c_I and r_I = P_I c_I are zero unless a body takes a Shepard term: without one they
+        // stay empty (48 bytes a particle less), and every loop that would read them skips them.
+        int const withShepard = shepardTerm_ ? nt : 0;
+        rowC_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Solver::rowC", withShepard);
+        stressR_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Solver::stressR", withShepard);
     }
     {
         Impl::PhaseTimer<execution_space> t(timers_.neighbors, true);

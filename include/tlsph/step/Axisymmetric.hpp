@@ -52,9 +52,11 @@ struct Axisymmetry
     KOKKOS_INLINE_FUNCTION void ringWeightFactors(int i, TensorView const& Q, VectorView const& r) const
     {
         double const R = X(i, 0);
+        bool const withR = r.extent(0) > 0; // r is empty without a Shepard term
         for (int a = 0; a < 3; ++a)
         {
-            r(i, a) *= R;
+            if (withR)
+                r(i, a) *= R;
             for (int b = 0; b < 3; ++b)
                 Q(i, a, b) *= R;
         }

@@ -163,7 +163,7 @@ struct KinematicsStress
         for (int a = 0; a < Dim; ++a)
             for (int b = 0; b < Dim; ++b)
             {
-                double const cb = grad.c(i, b);
+                double const cb = grad.shepardTerm ? grad.c(i, b) : 0.0; // c is empty without one
                 G[a][b] = -hw[a] * cb;
                 Gd[a][b] = -hwd[a] * cb;
                 if constexpr (Cohesive)
