@@ -224,22 +224,22 @@ template <class StressView, class AView, class CView, class QView, class RView>
 KOKKOS_INLINE_FUNCTION void factorStress(int i, StressView const& P, AView const& A, CView const& c, QView const& Q,
                                          RView const& r)
 {
-    bool const withR = r.extent(0) > 0;
     for (int a = 0; a < 3; ++a)
-    {
-        double ra = 0.0;
         for (int b = 0; b < 3; ++b)
         {
             double q = 0.0;
             for (int k = 0; k < 3; ++k)
                 q += P(i, a, k) * A(i, b, k);
             Q(i, a, b) = q;
-            if (withR)
-                ra += P(i, a, b) * c(i, b);
         }
-        if (withR)
+    if (r.extent(0) > 0)
+        for (int a = 0; a < 3; ++a)
+        {
+            double ra = 0.0;
+            for (int b = 0; b < 3; ++b)
+                ra += P(i, a, b) * c(i, b);
             r(i, a) = ra;
-    }
+        }
 }
 
 // A_I and c_I of the factored form from the rows' B_I, S_I and grad S_I (above): of the rows that
