@@ -160,14 +160,10 @@ struct KinematicsStress
                         hwr[a] += wR * (du - 0.5 * dt * dv) * w;
                 }
             }
-        double ci[Dim] = {}; // c_I: zero, and not stored, without a Shepard term
-        if (grad.shepardTerm)
-            for (int b = 0; b < Dim; ++b)
-                ci[b] = grad.c(i, b);
         for (int a = 0; a < Dim; ++a)
             for (int b = 0; b < Dim; ++b)
             {
-                double const cb = ci[b];
+                double const cb = grad.shepardTerm ? grad.c(i, b) : 0.0; // c is empty without one
                 G[a][b] = -hw[a] * cb;
                 Gd[a][b] = -hwd[a] * cb;
                 if constexpr (Cohesive)
