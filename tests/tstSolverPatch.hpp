@@ -78,6 +78,37 @@ TEST(TLSPH_SUITE(SolverPatch), AffineDeformationGivesExactFEverywhere)
     }
 }
 
+TEST(TLSPH_SUITE(SolverPatch), MixedCorrectionGivesExactFEverywhere)
+{
+    // The mixed normalised-corrected gradient is exact for linear fields, so an affine motion
+    // gives F = A on every particle. At the boundary that needs the Shepard term's c_I
+    // (g_IJ = A_I gradW_IJ - c_I W_IJ): the solver keeps c_I and r_I only where a body takes such a
+    // term (Solver::setup), and a kinematics without them is off by O(1) at the surface.
+    for (auto const source : sources)
+    {
+        SCOPED_TRACE(sourceName(source));
+        double const dx = 0.1;
+        int const m = 6;
+        ParticleBuilder pb(3);
+        pb.addBody(latticeBox(3, {0, 0, 0}, {m * dx, m * dx, m * dx}, dx, 0.2, 3), 0, dx, 1000.0, 1.3);
+        BodyModel body = tlsph::test::elasticBody(1000.0, 1e9, 0.3, dx, StressModel::NeoHookean);
+        body.correction = Correction::MixedEulerian;
+        SolverSettings s;
+        s.dim = 3;
+        s.pairGradient = source;
+        Solver<MemSpace> solver(pb.build<MemSpace>(), {body}, s);
+        Mat3 const A = affineA();
+        solver.imposeAffineDeformation(A, Vec3{{0.1, 0.2, 0.3}});
+        auto F = host(solver.particles().F);
+        double worst = 0.0;
+        for (int i = 0; i < solver.particles().numOwned; ++i)
+            for (int a = 0; a < 3; ++a)
+                for (int b = 0; b < 3; ++b)
+                    worst = std::max(worst, std::fabs(F(i, a, b) - A(a, b)));
+        EXPECT_LT(worst, 1e-12) << "boundary and corner particles included";
+    }
+}
+
 TEST(TLSPH_SUITE(SolverPatch), VariationalFormHasZeroInteriorForceOnALattice)
 {
     for (auto const source : sources)
