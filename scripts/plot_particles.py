@@ -34,6 +34,7 @@ def main():
         for bi in np.unique(body):
             sel = body == bi
             label = names[bi] if bi < len(names) else "body %d" % bi
+            label = label.replace("$", r"\$")  # a name is text, never matplotlib mathtext
             axis.scatter(x[sel, a], x[sel, b], s=size, color=colours[bi % len(colours)],
                          label="%s (%d)" % (label, sel.sum()), linewidths=0)
         axis.set_xlabel(axes[a] + " [m]")

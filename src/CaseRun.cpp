@@ -7,6 +7,7 @@
 #include "Checkpoint.hpp"
 #include "OutputParticles.hpp"
 #include "RunRanks.hpp"
+#include "Subprocess.hpp"
 #include "TimeSeriesFile.hpp"
 
 #include <tlsph/Decomposition.hpp>
@@ -267,16 +268,22 @@ std::string findScript(std::string const& name)
     return "";
 }
 
+// The plotting scripts run under /usr/bin/python3 in isolated mode (-I: no PYTHON* variables, no
+// user site, neither the working folder nor the script's folder on sys.path), started without a
+// shell: a body name or a folder name is one argument, whatever characters it holds.
+bool pythonHas(char const* modules)
+{
+    return runProgram({"/usr/bin/python3", "-I", "-c", std::string("import ") + modules}, "") == 0;
+}
+
 std::string plotTimeSeries(std::string const& dir)
 {
     std::string const script = findScript("plot_timeseries.py");
     if (script.empty())
         return "plots skipped: scripts/plot_timeseries.py not found (set TLSPH_PLOT_SCRIPT)";
-    if (std::system("/usr/bin/python3 -c 'import matplotlib' >/dev/null 2>&1") != 0)
+    if (!pythonHas("matplotlib"))
         return "plots skipped: /usr/bin/python3 with matplotlib is not available";
-    std::string const cmd =
-        "/usr/bin/python3 '" + script + "' '" + dir + "' > '" + dir + "/plot.log' 2>&1";
-    if (std::system(cmd.c_str()) != 0)
+    if (runProgram({"/usr/bin/python3", "-I", script, dir}, dir + "/plot.log") != 0)
         return "plots failed: see " + dir + "/plot.log";
     return "plots: " + dir + "/*.png";
 }
@@ -287,13 +294,12 @@ std::string plotParticles(std::string const& dir, DynamicsCase const& c)
     std::string const script = findScript("plot_particles.py");
     if (script.empty())
         return "picture skipped: scripts/plot_particles.py not found";
-    if (std::system("/usr/bin/python3 -c 'import matplotlib, h5py' >/dev/null 2>&1") != 0)
+    if (!pythonHas("matplotlib, h5py"))
         return "picture skipped: /usr/bin/python3 with matplotlib and h5py is not available";
-    std::string cmd = "/usr/bin/python3 '" + script + "' '" + dir + "'";
+    std::vector<std::string> argv = {"/usr/bin/python3", "-I", script, dir};
     for (auto const& b : c.bodies)
-        cmd += " '" + b.name + "'";
-    cmd += " > '" + dir + "/plot.log' 2>&1";
-    if (std::system(cmd.c_str()) != 0)
+        argv.push_back(b.name);
+    if (runProgram(argv, dir + "/plot.log") != 0)
         return "picture failed: see " + dir + "/plot.log";
     return "picture: " + dir + "/particles.png";
 }
