@@ -6,15 +6,20 @@
 #
 #   --if-nvcc   exit 0 with a note when no nvcc is found (for CI machines without CUDA)
 #
-# The CUDA Kokkos 3.4.1 + Kokkos Kernels 3.4.1 (AMPERE80, patched for CUDA 13) comes from
-# `scripts/install-deps.sh --cuda`, built once (about 10 minutes on 2 cores) into
-# $(scripts/install-deps.sh --print-prefix --cuda). To use your own CUDA Kokkos instead, set
+# The CUDA Kokkos 3.4.1 + Kokkos Kernels 3.4.1 (HOPPER90 for H100/H200, or TLSPH_CUDA_ARCH, e.g.
+# AMPERE80; patched for CUDA 13 and Hopper) comes from `scripts/install-deps.sh --cuda`, built once
+# per arch (about 10 minutes on 2 cores) into $(scripts/install-deps.sh --print-prefix --cuda).
+# To use your own CUDA Kokkos instead, set
 # TLSPH_CUDA_KOKKOS_ROOT to its prefix (Kokkos_ROOT is ignored here: it usually names the host
 # build's Kokkos). The C++ compiler is that prefix's bin/nvcc_wrapper, unless CMAKE_CXX_COMPILER
 # is given in the environment.
 # After the build, the shared libraries the executables need beyond glibc/libstdc++ are copied to
 # BUILD_DIR/runtime-libs, so the executables can run on a GPU machine without these Debian
 # packages (scripts/gpu-check.sh puts that folder on LD_LIBRARY_PATH).
+# Then scripts/check-cuda-arch.py checks that tlsph (and the tests and perf executables that
+# gpu-check.sh runs) hold SASS for the arch the Kokkos prefix was built for (its .tlsph-complete, or
+# the KOKKOS_ARCH_* of its KokkosCore_config.h): Kokkos 3.4.1 aborts in Kokkos::initialize on a
+# device whose compute capability major differs. The script fails if they lack it.
 set -euo pipefail
 top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 if_nvcc=0
@@ -47,6 +52,11 @@ fi
 grep -qs 'Kokkos_DEVICES.*CUDA' "$kokkos"/lib*/cmake/Kokkos/KokkosConfigCommon.cmake \
   || { echo "[build-cuda] ERROR: $kokkos is not a CUDA-enabled Kokkos" >&2; exit 1; }
 cxx=${CMAKE_CXX_COMPILER:-$kokkos/bin/nvcc_wrapper}
+# sm_NN the Kokkos prefix was built for, or nothing when it records none.
+kokkos_sm=$(sed -n 's/^arch [A-Z0-9]* \(sm_[0-9a-z]*\)$/\1/p' "$kokkos/.tlsph-complete" 2>/dev/null || true)
+[ -n "$kokkos_sm" ] || kokkos_sm=$(sed -nE \
+  's/^#define KOKKOS_ARCH_(KEPLER|MAXWELL|PASCAL|VOLTA|TURING|AMPERE|ADA|HOPPER|BLACKWELL)([0-9]+)$/sm_\2/p' \
+  "$kokkos/include/KokkosCore_config.h" 2>/dev/null | head -n 1 || true)
 t_deps=$((SECONDS - t0))
 
 mkdir -p "$build"
@@ -77,4 +87,16 @@ done | sort -u | while read -r so; do
 done
 echo "$top" >"$libs/tlsph-source-dir.txt" # the TLSPH_SOURCE_DIR compiled into the tests
 echo "[build-cuda] runtime libraries for other machines: $libs ($(du -sh "$libs" | cut -f1))"
+
+# The GPU code's arch: SASS for the prefix's arch must be there.
+if [ -n "$kokkos_sm" ]; then
+  exes=("$build/tlsph")
+  for exe in "$build"/tests/tlsph_tests_Cuda "$build"/perf/tlsph_perf; do
+    if [ -f "$exe" ]; then exes+=("$exe"); fi
+  done
+  python3 "$top/scripts/check-cuda-arch.py" --expect "$kokkos_sm" "${exes[@]}" \
+    || { echo "[build-cuda] ERROR: GPU code not built for $kokkos_sm, the arch of $kokkos (see above)" >&2; exit 1; }
+else
+  echo "[build-cuda] WARNING: $kokkos records no NVIDIA arch: the executables' GPU code arch is not checked"
+fi
 echo "[build-cuda] done: dependencies ${t_deps} s, build ${t_build} s, total $((SECONDS - t0)) s"

@@ -2,7 +2,7 @@
 # Install everything tlsph needs on a Debian 12 machine. Idempotent: a second run only checks.
 #
 #   scripts/install-deps.sh            Debian packages + Kokkos/Kokkos Kernels 3.4.1 (OpenMP+Serial)
-#   scripts/install-deps.sh --cuda     also a CUDA Kokkos 3.4.1 (AMPERE80), patched for CUDA 13
+#   scripts/install-deps.sh --cuda     also a CUDA Kokkos 3.4.1 ($TLSPH_CUDA_ARCH, default HOPPER90)
 #   scripts/install-deps.sh --print-prefix [--cuda]   print the Kokkos prefix and exit
 #
 # Kokkos is built from Debian's own `trilinos` 13.2 source package, fetched through the system's apt
@@ -32,7 +32,12 @@ done
 
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 OPENMP_PREFIX=$CACHE/kokkos-${KOKKOS_VERSION}-openmp
-CUDA_PREFIX=$CACHE/kokkos-${KOKKOS_VERSION}-cuda
+# One prefix per arch (kokkos-3.4.1-cuda-hopper90, ...-ampere80): a build for one arch is never
+# taken for another. The arch and its default come from install-kokkos-cuda.sh.
+if [ "$WANT_CUDA" = 1 ]; then
+  CUDA_ARCH=$(bash "$HERE/install-kokkos-cuda.sh" --print-arch) || exit 1
+  CUDA_PREFIX=$CACHE/kokkos-${KOKKOS_VERSION}-cuda-${CUDA_ARCH,,}
+fi
 if [ "$PRINT_PREFIX" = 1 ]; then
   if [ "$WANT_CUDA" = 1 ]; then echo "$CUDA_PREFIX"; else echo "$OPENMP_PREFIX"; fi
   exit 0

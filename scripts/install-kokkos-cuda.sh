@@ -1,18 +1,23 @@
 #!/usr/bin/env bash
-# Build and install a CUDA Kokkos 3.4.1 + Kokkos Kernels 3.4.1 (Serial host backend, AMPERE80,
-# CUDA lambdas, C++17) from Debian's trilinos 13.2 source, patched for CUDA 13.
+# Build and install a CUDA Kokkos 3.4.1 + Kokkos Kernels 3.4.1 (Serial host backend, HOPPER90 by
+# default, CUDA lambdas, C++17) from Debian's trilinos 13.2 source, patched for CUDA 13 and Hopper.
 #
 #   scripts/install-kokkos-cuda.sh CACHE TRILINOS_TREE PREFIX
+#   scripts/install-kokkos-cuda.sh --print-arch     print the Kokkos arch that would be built, exit
 #
 # Called by `scripts/install-deps.sh --cuda` (which fetches and extracts TRILINOS_TREE first).
 #   CACHE          scratch root; sources are copied and built under CACHE/build/<prefix name>
 #   TRILINOS_TREE  extracted trilinos-13.2.0 holding packages/kokkos and packages/kokkos-kernels;
 #                  it is only read: the patches in scripts/patches/ are applied to a copy
-#   PREFIX         install prefix (normally CACHE/kokkos-3.4.1-cuda); PREFIX/bin/nvcc_wrapper is the
-#                  C++ compiler for everything built against it
-# A finished install leaves PREFIX/.tlsph-complete and is reused as is (delete PREFIX to rebuild).
+#   PREFIX         install prefix (normally CACHE/kokkos-3.4.1-cuda-<arch in lower case>, named by
+#                  install-deps.sh); PREFIX/bin/nvcc_wrapper is the C++ compiler for everything
+#                  built against it
+# A finished install leaves PREFIX/.tlsph-complete (its "arch" line: Kokkos arch and sm) and is
+# reused as is when it records the same arch (delete PREFIX to rebuild); another arch is an error.
 # nvcc is taken from $CUDA_ROOT/bin, $CUDA_HOME/bin, PATH, or /usr/local/cuda*/bin (newest).
-# Environment: TLSPH_JOBS (default nproc), TLSPH_CUDA_ARCH (Kokkos arch option, default AMPERE80).
+# Environment: TLSPH_JOBS (default nproc), TLSPH_CUDA_ARCH (Kokkos arch option, e.g. AMPERE80;
+# default HOPPER90, what H100/H200 need: Kokkos 3.4.1 refuses to run on a device whose compute
+# capability major differs from the compiled one).
 set -euo pipefail
 
 say() { printf '[install-kokkos-cuda] %s\n' "$*"; }
@@ -22,16 +27,30 @@ die() {
   exit 1
 }
 
+# The one place the default arch is set (install-deps.sh names the prefix after --print-arch).
+ARCH=${TLSPH_CUDA_ARCH:-HOPPER90}
+[[ "$ARCH" =~ ^[A-Z]+[0-9]{2}$ ]] || die "TLSPH_CUDA_ARCH='$ARCH' is not a Kokkos NVIDIA arch name" \
+  "e.g. TLSPH_CUDA_ARCH=HOPPER90 or AMPERE80"
+SM=sm_${ARCH//[!0-9]/}
+if [ "${1:-}" = "--print-arch" ]; then
+  echo "$ARCH"
+  exit 0
+fi
+
 [ $# -eq 3 ] || die "usage: install-kokkos-cuda.sh CACHE TRILINOS_TREE PREFIX"
 CACHE=$1
 TREE=$2
 PREFIX=$3
 JOBS=${TLSPH_JOBS:-$(nproc)}
-ARCH=${TLSPH_CUDA_ARCH:-AMPERE80}
 HERE=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 PATCHES=("$HERE"/patches/kokkos-3.4.1-*.patch)
 
 if [ -f "$PREFIX/.tlsph-complete" ]; then
+  # "arch HOPPER90 sm_90"; installs made before that line existed said "CUDA AMPERE80," on line 1.
+  have=$(sed -n 's/^arch \([A-Z0-9]*\) .*/\1/p' "$PREFIX/.tlsph-complete")
+  [ -n "$have" ] || have=$(sed -n '1s/.*, CUDA \([A-Z0-9]*\),.*/\1/p' "$PREFIX/.tlsph-complete")
+  [ "$have" = "$ARCH" ] || die "$PREFIX holds a CUDA Kokkos built for '${have:-an unknown arch}', not $ARCH" \
+    "delete $PREFIX, or give another PREFIX"
   say "Kokkos 3.4.1 (CUDA $ARCH): cached at $PREFIX"
   exit 0
 fi
@@ -99,6 +118,7 @@ say "Kokkos Kernels built in $kk_s s"
 rm -rf "$work"
 {
   echo "kokkos 3.4.1 + kokkos-kernels 3.4.1, CUDA $ARCH, from $(basename "$TREE")"
+  echo "arch $ARCH $SM"
   echo "nvcc $NVCC_VERSION ($NVCC)"
   for p in "${PATCHES[@]}"; do [ -f "$p" ] && echo "patch $(basename "$p") sha256 $(sha256sum <"$p" | cut -d' ' -f1)"; done
   echo "build seconds: kokkos $kokkos_s, kokkos-kernels $kk_s"
