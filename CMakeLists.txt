@@ -10,6 +10,11 @@ option(TLSPH_NATIVE_ARCH "Compile host code for this machine's CPU (-march=nativ
 # MPI (Open MPI from Debian's libopenmpi-dev; any MPI 3): the halo exchange of many-rank runs
 # (include/tlsph/HaloExchange.hpp) and its tests under mpirun. Used when found.
 option(TLSPH_ENABLE_MPI "Use MPI when it is found" ON)
+# A host build that takes every choice of the CUDA build but the hardware (include/tlsph/MemorySpaces.hpp):
+# the step's data in a memory space of its own whose mirrors are copies, LayoutLeft Views where a
+# GPU gives them, the GPU's defaults, and a stop where host code reads device memory or a copy
+# would throw on a GPU. Its tests are the unit suite on that space and the host case tests.
+option(TLSPH_DEVICE_SHAPED_HOST "Host build with the device's rules (tests of the GPU's code path)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -46,6 +51,16 @@ if(MPI_CXX_FOUND)
   endif()
 endif()
 message(STATUS "tlsph: MPI ${TLSPH_HAVE_MPI}")
+
+if(TLSPH_DEVICE_SHAPED_HOST)
+  if(Kokkos_ENABLE_CUDA OR NOT Kokkos_ENABLE_OPENMP OR Kokkos_VERSION VERSION_GREATER_EQUAL 4.0)
+    message(FATAL_ERROR "tlsph: TLSPH_DEVICE_SHAPED_HOST needs a host Kokkos 3.x with OpenMP "
+                        "(it builds on Kokkos::Experimental::LogicalMemorySpace); this one is "
+                        "${Kokkos_VERSION} with ${Kokkos_DEVICES}")
+  endif()
+  set(TLSPH_HAVE_MPI OFF) # the device-shaped job runs one rank
+  set(TLSPH_ENABLE_PERF OFF)
+endif()
 
 # Kokkos 5 requires C++20; Kokkos 3.4/4.x are used with C++17.
 if(Kokkos_VERSION VERSION_GREATER_EQUAL 5.0)

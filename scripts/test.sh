@@ -3,12 +3,16 @@
 set -euo pipefail
 top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${TLSPH_BUILD_DIR:-$top/build}
+shaped=${TLSPH_DEVICE_SHAPED_BUILD_DIR:-$top/build-device-shaped}
 t0=$SECONDS
 bash "$top/scripts/build.sh" "$build"
 # Where nvcc exists, the CUDA build is compiled too (no run: no GPU here), so a change that breaks
 # device code fails here. Cold: about 10 minutes on 2 cores (Kokkos CUDA + tlsph); warm: seconds.
 bash "$top/scripts/build-cuda.sh" --if-nvcc "${TLSPH_CUDA_BUILD_DIR:-$top/build-cuda}"
-echo "[test] running ctest"
-cd "$build"
-ctest --output-on-failure -j "$(nproc)"
+# The GPU's code path on the host (CMakeLists.txt, TLSPH_DEVICE_SHAPED_HOST): one rank, no perf.
+bash "$top/scripts/build.sh" "$shaped" -DTLSPH_DEVICE_SHAPED_HOST=ON -DTLSPH_ENABLE_MPI=OFF -DTLSPH_ENABLE_PERF=OFF
+echo "[test] running ctest (main build)"
+(cd "$build" && ctest --output-on-failure -j "$(nproc)")
+echo "[test] running ctest (device-shaped host build: the GPU's code path)"
+(cd "$shaped" && ctest --output-on-failure -j "$(nproc)")
 echo "[test] setup, build and tests took $((SECONDS - t0)) s"

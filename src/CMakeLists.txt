@@ -12,6 +12,9 @@ if(TLSPH_HAVE_MPI)
   target_link_libraries(tlsph PUBLIC MPI::MPI_CXX)
   target_compile_definitions(tlsph PUBLIC TLSPH_HAVE_MPI)
 endif()
+if(TLSPH_DEVICE_SHAPED_HOST)
+  target_compile_definitions(tlsph PUBLIC TLSPH_DEVICE_SHAPED_HOST)
+endif()
 set_target_properties(tlsph PROPERTIES POSITION_INDEPENDENT_CODE ON)
 install(TARGETS tlsph EXPORT tlsphTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -101,7 +101,7 @@ std::vector<std::string> prepareOutputDirectory(std::string const& dir, bool ove
 
 namespace
 {
-using DeviceMemory = Kokkos::DefaultExecutionSpace::memory_space;
+using DeviceMemory = DeviceMemorySpace;
 using CaseSolver = Solver<DeviceMemory>;
 
 std::string const timeseriesFile = "timeseries.csv";
@@ -1089,7 +1089,8 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         written = fmt::format("  initial particles: {}/particles_000000000.h5 and particles.xdmf; {}\n",
                               writeParticles, plotParticles(writeParticles, c));
     }
-    auto const rows = hostCopy(solver.referenceList()).rows();
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
     long const n = std::as_const(solver).particles().numOwned;
     long minN = 1L << 40, maxN = 0, pairs = 0;
     for (long i = 0; i < n; ++i)

@@ -47,7 +47,7 @@ GradientStudyResult runGradientStudy(CaseNode const& root)
     using Space = Kokkos::DefaultHostExecutionSpace;
     using Mem = Space::memory_space;
     Space space;
-    Kokkos::View<double* [3], Mem> x("tlsph::GradientStudy::x", n);
+    typename Views<Mem>::Vector x("tlsph::GradientStudy::x", n);
     Kokkos::View<double*, Mem> V("tlsph::GradientStudy::V", n), h("tlsph::GradientStudy::h", n),
         radius("tlsph::GradientStudy::radius", n), fLin("tlsph::GradientStudy::linear", n),
         fConst("tlsph::GradientStudy::constant", n);

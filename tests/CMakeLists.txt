@@ -4,15 +4,22 @@
 file(GLOB TLSPH_BACKEND_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tst*.hpp)
 file(GLOB TLSPH_HOST_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/host_*.cpp)
 
+# A backend is an execution space and a memory space (a Kokkos::Device, so that classes templated
+# on it run their kernels on this backend: HostSpace alone would default to OpenMP).
 set(TLSPH_TEST_BACKENDS)
-if(Kokkos_ENABLE_SERIAL)
-  list(APPEND TLSPH_TEST_BACKENDS Serial)
-endif()
-if(Kokkos_ENABLE_OPENMP)
-  list(APPEND TLSPH_TEST_BACKENDS OpenMP)
-endif()
-if(Kokkos_ENABLE_CUDA)
-  list(APPEND TLSPH_TEST_BACKENDS Cuda)
+if(TLSPH_DEVICE_SHAPED_HOST)
+  list(APPEND TLSPH_TEST_BACKENDS DeviceShaped)
+  set(TLSPH_EXECSPACE_DeviceShaped Kokkos::OpenMP)
+  set(TLSPH_MEMSPACE_DeviceShaped "Kokkos::Device<Kokkos::OpenMP, tlsph::DeviceShapedSpace>")
+else()
+  foreach(backend Serial OpenMP Cuda)
+    string(TOUPPER ${backend} upper)
+    if(Kokkos_ENABLE_${upper})
+      list(APPEND TLSPH_TEST_BACKENDS ${backend})
+      set(TLSPH_EXECSPACE_${backend} Kokkos::${backend})
+      set(TLSPH_MEMSPACE_${backend} "Kokkos::Device<Kokkos::${backend}, Kokkos::${backend}::memory_space>")
+    endif()
+  endforeach()
 endif()
 
 set(TLSPH_TEST_DATA_DIR ${PROJECT_SOURCE_DIR})
@@ -22,6 +29,8 @@ foreach(backend ${TLSPH_TEST_BACKENDS})
     get_filename_component(name ${header} NAME_WE)
     set(generated ${CMAKE_CURRENT_BINARY_DIR}/${backend}/${name}_${backend}.cpp)
     set(TEST_BACKEND ${backend})
+    set(TEST_EXECSPACE ${TLSPH_EXECSPACE_${backend}})
+    set(TEST_MEMSPACE ${TLSPH_MEMSPACE_${backend}})
     set(TEST_HEADER ${header})
     configure_file(${CMAKE_CURRENT_SOURCE_DIR}/BackendTest.cpp.in ${generated} @ONLY)
     list(APPEND sources ${generated})
@@ -46,13 +55,13 @@ foreach(backend ${TLSPH_TEST_BACKENDS})
     endforeach()
   else()
     add_test(NAME unit_${backend} COMMAND tlsph_tests_${backend})
-    set_tests_properties(unit_${backend} PROPERTIES LABELS unit)
+    set_tests_properties(unit_${backend} PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
   endif()
 endforeach()
 
 # Determinism across thread counts: the 1- and 2-thread runs record bitwise hashes of their
 # results; they must match exactly.
-if(Kokkos_ENABLE_OPENMP)
+if("OpenMP" IN_LIST TLSPH_TEST_BACKENDS)
   add_test(NAME determinism_OpenMP_1_vs_2_threads
     COMMAND ${CMAKE_COMMAND} -DA=${CMAKE_CURRENT_BINARY_DIR}/determinism_1.txt
             -DB=${CMAKE_CURRENT_BINARY_DIR}/determinism_2.txt -P ${CMAKE_CURRENT_SOURCE_DIR}/CompareDeterminism.cmake)
@@ -94,10 +103,17 @@ if(TLSPH_HAVE_MPI)
   set_tests_properties(mpi_3ranks PROPERTIES DEPENDS mpi_2ranks)
 endif()
 
-add_subdirectory(consumer)
+if(NOT TLSPH_DEVICE_SHAPED_HOST) # the main build's job
+  add_subdirectory(consumer)
 
-# Compile-only check of every source against Kokkos 4.5.1 (+ Kokkos Kernels 4.5.1) and Kokkos 5.2.2
-# headers (scripts/check-kokkos-compat.sh); 77 = those headers could not be fetched (no network).
-add_test(NAME kokkos_compat_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-kokkos-compat.sh)
-set_tests_properties(kokkos_compat_check PROPERTIES LABELS compat PROCESSORS 2 TIMEOUT 1200
-  SKIP_RETURN_CODE 77)
+  # Every View of rank 2 or more names its layout (a GPU's default differs from the host's).
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  add_test(NAME view_layouts COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_view_layouts.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(view_layouts PROPERTIES LABELS unit)
+
+  # Compile-only check of every source against Kokkos 4.5.1 (+ Kokkos Kernels 4.5.1) and Kokkos 5.2.2
+  # headers (scripts/check-kokkos-compat.sh); 77 = those headers could not be fetched (no network).
+  add_test(NAME kokkos_compat_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-kokkos-compat.sh)
+  set_tests_properties(kokkos_compat_check PROPERTIES LABELS compat PROCESSORS 2 TIMEOUT 1200
+    SKIP_RETURN_CODE 77)
+endif()

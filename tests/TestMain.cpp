@@ -1,3 +1,5 @@
+#include <tlsph/DeviceShapedHost.hpp>
+
 #include <Kokkos_Core.hpp>
 #include <gtest/gtest.h>
 
@@ -10,6 +12,7 @@ int main(int argc, char* argv[])
     if (char const* file = std::getenv("TLSPH_DETERMINISM_FILE"))
         std::ofstream(file, std::ios::trunc);
     Kokkos::initialize(argc, argv);
+    tlsph::enableDeviceShapedChecks();
     ::testing::InitGoogleTest(&argc, argv);
     int const result = RUN_ALL_TESTS();
     Kokkos::finalize();

@@ -104,7 +104,8 @@ TEST(TLSPH_SUITE(Decomposition), PartsAreBalancedByPairsAndShapedAsPromised)
     auto const& q = std::as_const(solver).particles();
     int const n = q.numOwned;
     auto X = host(q.X);
-    auto const rows = hostCopy(solver.referenceList()).rows();
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
     std::vector<std::array<double, 3>> position(static_cast<std::size_t>(n));
     std::vector<double> weight(static_cast<std::size_t>(n));
     double total = 0.0, heaviest = 0.0;

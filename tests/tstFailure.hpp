@@ -20,7 +20,8 @@ std::pair<double, long> separation(Solver<MemSpace> const& solver, double xMid)
 {
     auto X = host(solver.particles().X);
     auto x = host(solver.particles().x);
-    auto const rows = hostCopy(solver.referenceList()).rows();
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
     auto indices = host(solver.referenceList().indices);
     auto mask = host(solver.pairMask());
     int const n = solver.particles().numOwned;

@@ -50,7 +50,8 @@ TEST(TLSPH_SUITE(MirrorGhosts), GhostCountAndPositionsOfABoxAgainstTwoPlanes)
     }
     EXPECT_EQ(corners, 16);
     // The row of the corner particle sees full support: as many neighbours as an interior one.
-    auto const rows = hostCopy(solver.referenceList()).rows();
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
     int interiorMax = 0, cornerCount = 0;
     for (int i = 0; i < p.numOwned; ++i)
     {

@@ -22,7 +22,8 @@ using tlsph::test::host;
 // particles are left out: the bar has no symmetry plane).
 long asymmetricPairs(Solver<MemSpace> const& solver)
 {
-    auto const rows = hostCopy(solver.referenceList()).rows();
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
     auto indices = host(solver.referenceList().indices);
     auto mask = host(solver.pairMask());
     int const n = solver.particles().numOwned;
@@ -50,7 +51,8 @@ struct IntegrityCheck
 };
 IntegrityCheck checkIntegrity(Solver<MemSpace> const& solver)
 {
-    auto const rows = hostCopy(solver.referenceList()).rows();
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
     auto indices = host(solver.referenceList().indices);
     auto phi = host(solver.pairIntegrity());
     int const n = solver.particles().numOwned;
@@ -295,7 +297,8 @@ PlateResult pullPrecrackedPlate(CorrectionAfterBreak afterBreak, double onset = 
         r.integrity = checkIntegrity(solver);
     r.broken = solver.brokenPairs();
     auto X = host(solver.particles().X);
-    auto const rows = hostCopy(solver.referenceList()).rows();
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
     auto indices = host(solver.referenceList().indices);
     auto mask = host(solver.pairMask());
     int const n = solver.particles().numOwned;
@@ -460,7 +463,8 @@ StripResult pullNotchedStrip(double onset, double dx = 5e-4)
     }
     Solver<MemSpace> solver(pb.build<MemSpace>(), {body}, s);
     auto X = host(solver.particles().X);
-    auto const rows = hostCopy(solver.referenceList()).rows();
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
     int const n = solver.particles().numOwned;
     StripResult r;
     r.expected = G0 * (W - 2.0 * a);
@@ -599,5 +603,56 @@ TEST(TLSPH_SUITE(PairFailure), PreCrackIn3dCutsThroughTheThickness)
     EXPECT_EQ(solver.brokenPairs(), expected);
     EXPECT_EQ(damagedWrong, 0);
     EXPECT_EQ(asymmetricPairs(solver), 0);
+}
+
+// Kalthoff-Winkler's set-up: a pre-crack that starts on a symmetry plane cuts the pairs to the
+// mirror particles too, where they cross the crack's image (Solver::applyPreCracks reads each
+// ghost's plane from MirrorGhosts::centre). Reference, by this test's own geometry: a reference
+// pair is broken exactly when its segment crosses the line y = y0 within |x| <= a, the crack
+// [0, a] and its image [-a, 0]; a ghost's position is its source's mirrored across x = 0. The ends
+// of the crack and the lattice are placed so that no pair meets the line at x = +-a or lies on it.
+TEST(TLSPH_SUITE(PairFailure), PreCrackOnASymmetryPlaneCutsThePairsAcrossItsImage)
+{
+    double const L = 0.01, H = 0.01, dx = 5e-4, y0 = 0.5 * H, a = 6.3 * dx;
+    auto pts = latticeBox(2, {0, 0, 0}, {L, H, 0}, dx);
+    ParticleBuilder pb(2);
+    pb.addBody(pts, 0, dx, 7850.0, 1.2);
+    SolverSettings s;
+    s.dim = 2;
+    s.symmetryPlanes.push_back(SymmetryPlane{0, 0.0});
+    PreCrack crack;
+    crack.from[1] = crack.to[1] = y0;
+    crack.to[0] = a;
+    s.preCracks.push_back(crack);
+    Solver<MemSpace> solver(pb.build<MemSpace>(), {test::elasticBody(7850.0, 200e9, 0.3, dx)}, s);
+    auto const& ghosts = solver.ghosts();
+    ASSERT_GT(ghosts.numGhost, 0);
+    auto X = host(solver.particles().X);
+    auto source = host(ghosts.source);
+    auto const hostList = hostCopy(solver.referenceList());
+    auto const rows = hostList.rows();
+    auto indices = host(solver.referenceList().indices);
+    int const n = solver.particles().numOwned;
+    long wrong = 0, broken = 0, brokenToGhosts = 0;
+    for (int i = 0; i < n; ++i)
+        for (PairIndex p = rows.begin(i); p < rows.end(i); p += rows.stride())
+        {
+            bool const isBroken = indices(p) < 0;
+            int const j = isBroken ? -1 - indices(p) : indices(p);
+            if (j == i)
+                continue;
+            bool const ghost = j >= ghosts.numSources;
+            int const sj = ghost ? source(j - ghosts.numSources) : j;
+            double const xi = X(i, 0), yi = X(i, 1), xj = ghost ? -X(sj, 0) : X(sj, 0), yj = X(sj, 1);
+            bool expected = false;
+            if ((yi - y0) * (yj - y0) < 0.0)
+                expected = std::fabs(xi + (y0 - yi) / (yj - yi) * (xj - xi)) <= a;
+            wrong += expected != isBroken;
+            broken += isBroken;
+            brokenToGhosts += isBroken && ghost;
+        }
+    EXPECT_EQ(wrong, 0);
+    EXPECT_GT(brokenToGhosts, 0) << "no pair to a mirror particle crosses the crack's image";
+    EXPECT_EQ(solver.brokenPairs(), broken);
 }
 } // namespace

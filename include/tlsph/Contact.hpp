@@ -152,7 +152,7 @@ class Contact
     double skin() const { return skin_; } // [m] the skin in use
 
     // Contact force on each particle at the last computation [N] (per unit thickness in 2D).
-    Kokkos::View<double* [3], MemorySpace> forces() const {
+    typename Views<MemorySpace>::Vector forces() const {
         return force_;
     } NeighborList<device_type> const& candidates() const
     {
@@ -183,7 +183,7 @@ class Contact
     // Restart (tlsph/SolverState.hpp): the per-particle state views (owned rows; the search
     // positions also hold the ghost rows), filled by the caller, then restoreSearch rebuilds the
     // candidate list at the saved search positions, as the interrupted run had it.
-    Kokkos::View<double* [3], MemorySpace> searchPositions() const { return xSearch_; }
+    typename Views<MemorySpace>::Vector searchPositions() const { return xSearch_; }
     Kokkos::View<double*, MemorySpace> potentials() const { return potential_; }
     Kokkos::View<double*, MemorySpace> springSums() const { return omega2_; }
     Kokkos::View<double*, MemorySpace> frictionWorks() const { return frictionWork_; }
@@ -216,8 +216,8 @@ class Contact
     std::vector<PenaltyContactLaw> lawsHost_;
     Kokkos::View<PenaltyContactLaw*, MemorySpace> laws_; // numBodies^2, row-major
     Kokkos::View<double*, MemorySpace> radius_;
-    Kokkos::View<double* [3], MemorySpace> xSearch_; // positions at the last search
-    Kokkos::View<double* [3], MemorySpace> force_;
+    typename Views<MemorySpace>::Vector xSearch_; // positions at the last search
+    typename Views<MemorySpace>::Vector force_;
     Kokkos::View<double*, MemorySpace> potential_, omega2_;
     Kokkos::View<double*, MemorySpace> frictionWork_; // per particle, accumulated
     NeighborList<device_type> list_; // views into searchBuffers_
@@ -312,8 +312,8 @@ Contact<MemorySpace>::Contact(Particles const& p, std::vector<BodyModel> const& 
     auto radius = radius_;
     auto body = p.body;
     Impl::contactRadius<execution_space>(radius, reachDevice, body, n);
-    xSearch_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Contact::xSearch", n);
-    force_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Contact::force", p.numOwned);
+    xSearch_ = typename Views<MemorySpace>::Vector("tlsph::Contact::xSearch", n);
+    force_ = typename Views<MemorySpace>::Vector("tlsph::Contact::force", p.numOwned);
     potential_ = Kokkos::View<double*, MemorySpace>("tlsph::Contact::potential", p.numOwned);
     omega2_ = Kokkos::View<double*, MemorySpace>("tlsph::Contact::omega2", p.numOwned);
     frictionWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Contact::frictionWork", p.numOwned);

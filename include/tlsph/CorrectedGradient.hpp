@@ -39,12 +39,12 @@ struct CorrectedGradient
 {
     using memory_space = MemorySpace;
     Correction correction = Correction::None;
-    Kokkos::View<double* [3], MemorySpace> g;     // per pair: corrected gradient vector g_IJ (may be empty)
+    typename Views<MemorySpace>::Vector g;     // per pair: corrected gradient vector g_IJ (may be empty)
     Kokkos::View<double*, MemorySpace> w;         // per pair: (normalised) kernel value (may be empty)
     Kokkos::View<double*, MemorySpace> shepard;   // per row: S_I (C_I of the reference configuration)
-    Kokkos::View<double* [3], MemorySpace> gradShepard; // per row: grad S_I
+    typename Views<MemorySpace>::Vector gradShepard; // per row: grad S_I
     // per row: B_I, with g_IJ = B_I^T t_IJ (identity where not used; diagonal for JSB)
-    Kokkos::View<double* [3][3], MemorySpace> B;
+    typename Views<MemorySpace>::Tensor B;
     Kokkos::View<int*, MemorySpace> status;       // per row: RowStatus
 };
 
@@ -324,14 +324,14 @@ CorrectedGradient<MemorySpace> allocateCorrectedGradient(Correction c, long rows
     out.correction = c;
     if (perPair)
     {
-        out.g = Kokkos::View<double* [3], MemorySpace>(
+        out.g = typename Views<MemorySpace>::Vector(
             Kokkos::ViewAllocateWithoutInitializing("tlsph::CorrectedGradient::g"), pairs);
         out.w = Kokkos::View<double*, MemorySpace>(
             Kokkos::ViewAllocateWithoutInitializing("tlsph::CorrectedGradient::w"), pairs);
     }
     out.shepard = Kokkos::View<double*, MemorySpace>("tlsph::CorrectedGradient::shepard", rows);
-    out.gradShepard = Kokkos::View<double* [3], MemorySpace>("tlsph::CorrectedGradient::gradShepard", rows);
-    out.B = Kokkos::View<double* [3][3], MemorySpace>("tlsph::CorrectedGradient::B", rows);
+    out.gradShepard = typename Views<MemorySpace>::Vector("tlsph::CorrectedGradient::gradShepard", rows);
+    out.B = typename Views<MemorySpace>::Tensor("tlsph::CorrectedGradient::B", rows);
     out.status = Kokkos::View<int*, MemorySpace>("tlsph::CorrectedGradient::status", rows);
     return out;
 }

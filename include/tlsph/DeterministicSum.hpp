@@ -31,7 +31,7 @@ class DeterministicSum
     {
         long const blocks = (n + blockSize - 1) / blockSize;
         if (long(partial_.extent(0)) < blocks)
-            partial_ = Kokkos::View<double* [N], MemorySpace>(
+            partial_ = NativeView<double* [N], MemorySpace>(
                 Kokkos::ViewAllocateWithoutInitializing("tlsph::DeterministicSum::partial"), blocks);
         if (total_.data() == nullptr)
         {
@@ -69,7 +69,7 @@ class DeterministicSum
     }
 
   private:
-    mutable Kokkos::View<double* [N], MemorySpace> partial_;
+    mutable NativeView<double* [N], MemorySpace> partial_;
     mutable Kokkos::View<double[N], MemorySpace> total_;
     // The host mirror's type, spelled the same in every Kokkos version (5.x has no HostMirror).
     using TotalView = Kokkos::View<double[N], MemorySpace>;

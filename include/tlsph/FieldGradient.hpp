@@ -14,13 +14,13 @@ enum class GradientForm
 
 // Gradient of a scalar field f (one value per particle) for every row of the list.
 template <class ExecutionSpace, class MemorySpace, class VolumeView, class FieldView>
-Kokkos::View<double* [3], MemorySpace>
+typename Views<MemorySpace>::Vector
 scalarGradient(ExecutionSpace const& space, NeighborList<MemorySpace> const& list,
                CorrectedGradient<MemorySpace> const& cg, VolumeView const& volume, FieldView const& f,
                GradientForm form)
 {
     static_assert(accessible<ExecutionSpace, MemorySpace>(), "data not accessible from the space");
-    Kokkos::View<double* [3], MemorySpace> grad("tlsph::scalarGradient::grad", list.numRows());
+    typename Views<MemorySpace>::Vector grad("tlsph::scalarGradient::grad", list.numRows());
     auto offsets = list.offsets;
     auto indices = list.indices;
     auto g = cg.g;

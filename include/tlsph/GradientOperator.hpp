@@ -54,11 +54,11 @@ GradientMatrix<Device> gradientMatrix(ExecutionSpace const& space, NeighborList<
 
 // y = G^a f for each component: the gradient of a scalar field through KokkosSparse::spmv.
 template <class ExecutionSpace, class Device, class VolumeView, class FieldView>
-Kokkos::View<double* [3], Device> sparseScalarGradient(ExecutionSpace const& space, NeighborList<Device> const& list,
+typename Views<Device>::Vector sparseScalarGradient(ExecutionSpace const& space, NeighborList<Device> const& list,
                                                        CorrectedGradient<Device> const& cg,
                                                        VolumeView const& volume, FieldView const& f, int dim)
 {
-    Kokkos::View<double* [3], Device> grad("tlsph::sparseScalarGradient::grad", list.numRows());
+    typename Views<Device>::Vector grad("tlsph::sparseScalarGradient::grad", list.numRows());
     Kokkos::View<double*, Device> y("tlsph::sparseScalarGradient::y", list.numRows());
     for (int a = 0; a < dim; ++a)
     {

@@ -38,9 +38,9 @@ struct MirrorGhosts
     int numGhost = 0;
     Kokkos::View<int*, MemorySpace> source;        // particle each ghost mirrors
     Kokkos::View<int*, MemorySpace> reflection;    // bit a set: reflected across the axis-a plane
-    Kokkos::View<double* [3], MemorySpace> centre; // a point on each crossed plane (per axis)
+    NativeView<double* [3], MemorySpace> centre; // a point on each crossed plane (per axis)
     // ghostOf(i, m): local index of source particle i's ghost with reflection m (1..7), or -1.
-    Kokkos::View<int* [8], MemorySpace> ghostOf;
+    NativeView<int* [8], MemorySpace> ghostOf;
 
     bool empty() const { return numGhost == 0; }
 };
@@ -244,7 +244,7 @@ ParticleSet<MemorySpace> addMirrorGhosts(ParticleSet<MemorySpace> const& p,
     std::vector<int> srcs, refls;
     std::vector<double> centres;
     // The host mirror of the device view (same layout on every backend).
-    ghosts.ghostOf = Kokkos::View<int* [8], MemorySpace>("tlsph::MirrorGhosts::ghostOf", n);
+    ghosts.ghostOf = NativeView<int* [8], MemorySpace>("tlsph::MirrorGhosts::ghostOf", n);
     auto ghostOfH = Kokkos::create_mirror_view(ghosts.ghostOf);
     Kokkos::deep_copy(ghostOfH, -1);
     for (int i = 0; i < n; ++i)
@@ -277,7 +277,7 @@ ParticleSet<MemorySpace> addMirrorGhosts(ParticleSet<MemorySpace> const& p,
     ghosts.numGhost = ng;
     ghosts.source = Kokkos::View<int*, MemorySpace>("tlsph::MirrorGhosts::source", ng);
     ghosts.reflection = Kokkos::View<int*, MemorySpace>("tlsph::MirrorGhosts::reflection", ng);
-    ghosts.centre = Kokkos::View<double* [3], MemorySpace>("tlsph::MirrorGhosts::centre", ng);
+    ghosts.centre = NativeView<double* [3], MemorySpace>("tlsph::MirrorGhosts::centre", ng);
     Kokkos::deep_copy(ghosts.ghostOf, ghostOfH);
     {
         auto sh = Kokkos::create_mirror_view(ghosts.source);

@@ -75,7 +75,10 @@ struct NeighborList
             KOKKOS_LAMBDA(int i, PairIndex& s) { s += l(i); }, sum);
         return sum;
     }
-    PairRows rows() const
+    // Raw pointers into this list's Views: not of a temporary (a host copy of a device list is
+    // freed at the end of its statement; keep the copy in a variable).
+    PairRows rows() && = delete;
+    PairRows rows() const&
     {
         PairRows r;
         r.start = offsets;

@@ -247,7 +247,7 @@ KOKKOS_INLINE_FUNCTION void factorStress(int i, StressView const& P, AView const
 // extent (ghosts, whose B_I was refreshed from their sources); of all when it is empty.
 template <class MemorySpace, class Gradient, class BodyView, class OptionsView>
 void factorRowCorrections(Gradient const& grad, BodyView const& body, OptionsView const& options,
-                          Kokkos::View<double* [3][3], MemorySpace> A, Kokkos::View<double* [3], MemorySpace> c,
+                          typename Views<MemorySpace>::Tensor A, typename Views<MemorySpace>::Vector c,
                           Kokkos::View<int const*, MemorySpace> selected = {})
 {
     using exec = typename MemorySpace::execution_space;

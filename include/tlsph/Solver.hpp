@@ -164,7 +164,7 @@ class Solver
     NeighborList<device_type> const& referenceList() const { return list_; }
     // Contact between bodies: forces of the last evaluation [N], candidate list, statistics.
     Contact<MemorySpace> const& contact() const { return contact_; }
-    Kokkos::View<double* [3], MemorySpace> contactForces() const { return contact_.forces(); }
+    typename Views<MemorySpace>::Vector contactForces() const { return contact_.forces(); }
     CorrectedGradient<device_type> const& gradient() const { return grad_; }
     SolverSettings const& settings() const { return settings_; }
     // Bytes of every view the solver holds: particle fields (ghosts included), the reference
@@ -318,8 +318,8 @@ class Solver
     // Total Lagrangian rows (ghosts included): A_I, c_I of the factored form, and
     // Q_I = P_I A_I^T, r_I = P_I c_I of the last stress (tlsph/PairGradient.hpp); c_I and r_I
     // empty where no body takes a Shepard term (shepardTerm_).
-    Kokkos::View<double* [3][3], MemorySpace> rowA_, stressQ_;
-    Kokkos::View<double* [3], MemorySpace> rowC_, stressR_;
+    typename Views<MemorySpace>::Tensor rowA_, stressQ_;
+    typename Views<MemorySpace>::Vector rowC_, stressR_;
     // The force's neighbour blocks (Q, x, X, F per particle, ghosts included), where it takes the
     // packed pair sums (packedForce()); empty otherwise.
     Kokkos::View<double*, MemorySpace> neighbourBlocks_;
@@ -328,7 +328,7 @@ class Solver
     StepFlags<MemorySpace> flags_;
     mutable int timeStepParticle_ = -1; // the particle that set the last CFL step
     CorrectedGradient<device_type> grad_; // rows sized for the ghosts too (mirrors of their sources)
-    Kokkos::View<double* [3], MemorySpace> hourglassForce_; // last hourglass force, for the work
+    typename Views<MemorySpace>::Vector hourglassForce_; // last hourglass force, for the work
     Kokkos::View<double*, MemorySpace> hourglassWork_, externalWork_; // per particle, accumulated
     Kokkos::View<double*, MemorySpace> radius_;
     Kokkos::View<double*, MemorySpace> currentVolume_; // updated Lagrangian: m / rho at the last list build

@@ -12,6 +12,7 @@
 #include "../RunRanks.hpp"
 
 #include <tlsph/BuildInfo.hpp>
+#include <tlsph/DeviceShapedHost.hpp>
 #include <tlsph/KokkosCompat.hpp>
 
 #include <CLI/CLI.hpp>
@@ -122,6 +123,7 @@ struct KokkosSession
     {
         describeThreadBinding();
         tlsph::initializeKokkos(threads);
+        tlsph::enableDeviceShapedChecks();
     }
     ~KokkosSession() { Kokkos::finalize(); }
 };

@@ -327,13 +327,9 @@ long Solver<MemorySpace>::applyPreCracks()
     auto const rows = list.rows();
     auto indices = list.indices;
     auto reverse = Kokkos::create_mirror_view_and_copy(host, reverse_);
-    Kokkos::View<int*, Kokkos::HostSpace> refl("refl", ghosts_.numGhost);
-    Kokkos::View<double* [3], Kokkos::HostSpace> centre("centre", ghosts_.numGhost);
-    if (!ghosts_.empty())
-    {
-        Kokkos::deep_copy(refl, ghosts_.reflection);
-        Kokkos::deep_copy(centre, ghosts_.centre);
-    }
+    // Mirrors of the sources' own layouts (a View<double*[3]> of a GPU is LayoutLeft).
+    auto refl = Kokkos::create_mirror_view_and_copy(host, ghosts_.reflection);
+    auto centre = Kokkos::create_mirror_view_and_copy(host, ghosts_.centre);
     for (auto const& c : settings_.preCracks)
         if (c.body < 0 || c.body >= int(bodiesHost_.size()))
             throw std::invalid_argument("tlsph::Solver: a pre-crack names body " + std::to_string(c.body) +

@@ -162,7 +162,7 @@ void Solver<MemorySpace>::setup()
         "tlsph::Solver::setup::radius", Kokkos::RangePolicy<execution_space>(space, 0, nt),
         KOKKOS_LAMBDA(int i) { radius(i) = 2.0 * h(i); });
 
-    hourglassForce_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Solver::hourglassForce", n);
+    hourglassForce_ = typename Views<MemorySpace>::Vector("tlsph::Solver::hourglassForce", n);
     hourglassWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::hourglassWork", n);
     externalWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::externalWork", n);
     flags_ = StepFlags<MemorySpace>("tlsph::Solver::flags");
@@ -191,13 +191,13 @@ void Solver<MemorySpace>::setup()
         shepardTerm_ = shepardTerm_ || b.correction == Correction::Shepard || b.correction == Correction::MixedEulerian;
     if (!anyUpdatedLagrangian_)
     {
-        rowA_ = Kokkos::View<double* [3][3], MemorySpace>("tlsph::Solver::rowA", nt);
-        stressQ_ = Kokkos::View<double* [3][3], MemorySpace>("tlsph::Solver::stressQ", nt);
+        rowA_ = typename Views<MemorySpace>::Tensor("tlsph::Solver::rowA", nt);
+        stressQ_ = typename Views<MemorySpace>::Tensor("tlsph::Solver::stressQ", nt);
         // c_I and r_I = P_I c_I are zero unless a body takes a Shepard term: without one they
         // stay empty (48 bytes a particle less), and every loop that would read them skips them.
         int const withShepard = shepardTerm_ ? nt : 0;
-        rowC_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Solver::rowC", withShepard);
-        stressR_ = Kokkos::View<double* [3], MemorySpace>("tlsph::Solver::stressR", withShepard);
+        rowC_ = typename Views<MemorySpace>::Vector("tlsph::Solver::rowC", withShepard);
+        stressR_ = typename Views<MemorySpace>::Vector("tlsph::Solver::stressR", withShepard);
     }
     {
         Impl::PhaseTimer<execution_space> t(timers_.neighbors, true);

@@ -13,6 +13,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 namespace tlsph
 {
@@ -26,6 +27,10 @@ struct DenseRows
     DenseRows(View const& v) : data(v.data())
     {
         static_assert(int(View::rank) >= 1, "DenseRows: a View of rank 1 or more");
+        // data[N * i + c] is row-major: a View of rank 2 or more must be LayoutRight, which a View
+        // that names no layout is not on a GPU (Views<M>::Vector and Tensor name it).
+        static_assert(int(View::rank) == 1 || std::is_same<typename View::array_layout, Kokkos::LayoutRight>::value,
+                      "DenseRows: rows of a LayoutRight View");
         std::size_t row = 1;
         for (int r = 1; r < int(View::rank); ++r)
             row *= v.extent(r);

@@ -49,15 +49,15 @@ template <int Dim, class Forces, class MemorySpace>
 struct ForceKick
 {
     using Scalar = Kokkos::View<double*, MemorySpace>;
-    using Vector = Kokkos::View<double* [3], MemorySpace>;
+    using Vector = typename Views<MemorySpace>::Vector;
     Forces forces;
     Kokkos::View<BodyModel const*, MemorySpace> bodies;
     Kokkos::View<int const*, MemorySpace> body, constraint;
-    Kokkos::View<double const* [3], MemorySpace> prescribedV;
+    typename Views<MemorySpace>::ConstVector prescribedV;
     Kokkos::View<double const*, MemorySpace> mass, h, rho, rho0, energy;
     Vector v, a, hourglassForce;
     Scalar externalWork, hourglassWork; // per particle, accumulated
-    Kokkos::View<double const* [3], MemorySpace> contactForce; // empty: no contact
+    typename Views<MemorySpace>::ConstVector contactForce; // empty: no contact
     Kokkos::View<double const*, MemorySpace> contactSpringSum;
     StepFlags<MemorySpace> flags;
     double dt = 0.0, halfDt = 0.0, ramp = 1.0;

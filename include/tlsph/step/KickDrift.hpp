@@ -16,11 +16,11 @@ template <int Dim, class MemorySpace>
 struct KickDrift
 {
     typename Views<MemorySpace>::Vector v, x, u;
-    Kokkos::View<double const* [3], MemorySpace> a, X, prescribedV;
+    typename Views<MemorySpace>::ConstVector a, X, prescribedV;
     Kokkos::View<double const*, MemorySpace> mass;
     Kokkos::View<int const*, MemorySpace> constraint;
     typename Views<MemorySpace>::Scalar externalWork;
-    Kokkos::View<double const* [3], MemorySpace> searchPositions; // contact: x at the last search
+    typename Views<MemorySpace>::ConstVector searchPositions; // contact: x at the last search
     // The packed pair loops' kinematics blocks (tlsph/step/PackedPairSums.hpp), written here for
     // the particles moved; null where the kinematics takes the portable loop.
     double* kinematicsBlocks = nullptr;

@@ -17,8 +17,8 @@ struct UpdatedLagrangianKinematicsStress
 {
     Kokkos::View<PairIndex const*, MemorySpace> offsets;
     Kokkos::View<LocalIndex const*, MemorySpace> indices;
-    Kokkos::View<double const* [3], MemorySpace> g;
-    Kokkos::View<double const* [3], MemorySpace> v;
+    typename Views<MemorySpace>::ConstVector g;
+    typename Views<MemorySpace>::ConstVector v;
     // V_J = m_J / rho_J at the start of the step (the list rebuild): the stress update of this
     // kernel writes rho, so reading rho(j) here would race with row j's update.
     Kokkos::View<double const*, MemorySpace> volume;
@@ -54,8 +54,8 @@ struct UpdatedLagrangianForce
 {
     Kokkos::View<PairIndex const*, MemorySpace> offsets;
     Kokkos::View<LocalIndex const*, MemorySpace> indices;
-    Kokkos::View<double const* [3], MemorySpace> g;
-    Kokkos::View<double const* [3][3], MemorySpace> P; // holds sigma for updated Lagrangian bodies
+    typename Views<MemorySpace>::ConstVector g;
+    typename Views<MemorySpace>::ConstTensor P; // holds sigma for updated Lagrangian bodies
     Kokkos::View<double const*, MemorySpace> mass, rho;
 
     KOKKOS_INLINE_FUNCTION void operator()(int i, double f[3]) const
