@@ -13,9 +13,8 @@
 # TLSPH_CUDA_KOKKOS_ROOT to its prefix (Kokkos_ROOT is ignored here: it usually names the host
 # build's Kokkos). The C++ compiler is that prefix's bin/nvcc_wrapper, unless CMAKE_CXX_COMPILER
 # is given in the environment.
-# After the build, the shared libraries the executables need beyond glibc/libstdc++ are copied to
-# BUILD_DIR/runtime-libs, so the executables can run on a GPU machine without these Debian
-# packages (scripts/gpu-check.sh puts that folder on LD_LIBRARY_PATH).
+# scripts/gpu-bundle.sh packs its executables, with the shared libraries they need, for a GPU
+# machine without these Debian packages.
 # Then scripts/check-cuda-arch.py checks that tlsph (and the tests and perf executables that
 # gpu-check.sh runs) hold SASS for the arch the Kokkos prefix was built for (its .tlsph-complete, or
 # the KOKKOS_ARCH_* of its KokkosCore_config.h): Kokkos 3.4.1 aborts in Kokkos::initialize on a
@@ -63,30 +62,15 @@ mkdir -p "$build"
 gen=()
 command -v ninja >/dev/null 2>&1 && [ ! -f "$build/Makefile" ] && gen=(-G Ninja)
 echo "[build-cuda] configuring $build against Kokkos at $kokkos (nvcc $("$nvcc" --version | sed -n 's/.*release \([0-9.]*\).*/\1/p'), CXX $cxx)"
-cmake -S "$top" -B "$build" "${gen[@]}" -DKokkos_ROOT="$kokkos" -DCMAKE_CXX_COMPILER="$cxx" "$@" \
+# One rank: the GPU machines run one, and Debian's Open MPI is not CUDA-aware (give
+# -DTLSPH_ENABLE_MPI=ON after BUILD_DIR for a many-rank CUDA build with your own MPI).
+cmake -S "$top" -B "$build" "${gen[@]}" -DKokkos_ROOT="$kokkos" -DCMAKE_CXX_COMPILER="$cxx" -DTLSPH_ENABLE_MPI=OFF "$@" \
   >"$build/tlsph-configure.log" 2>&1 \
   || { cat "$build/tlsph-configure.log"; echo "[build-cuda] ERROR: cmake configure failed (log above)" >&2; exit 1; }
 echo "[build-cuda] building with $(nproc) jobs"
 t1=$SECONDS
 cmake --build "$build" -j "$(nproc)"
 t_build=$((SECONDS - t1))
-
-# Runtime libraries for a GPU machine that lacks this machine's packages.
-libs=$build/runtime-libs
-rm -rf "$libs" && mkdir -p "$libs"
-for exe in "$build"/tlsph "$build"/tests/tlsph_tests_* "$build"/tests/tlsph_host_tests "$build"/perf/tlsph_perf; do
-  [ -x "$exe" ] && [ -f "$exe" ] || continue
-  ldd "$exe" 2>/dev/null | awk '$2 == "=>" && $3 ~ /^\// {print $3}'
-done | sort -u | while read -r so; do
-  case "$(basename "$so")" in
-    libc.so* | libm.so* | libdl.so* | librt.so* | libpthread.so* | libresolv.so* | libutil.so* | \
-      libanl.so* | libnss_* | ld-linux* | libstdc++.so* | libgcc_s.so*) ;; # glibc and the compiler's
-    libcuda.so* | libnvidia*) ;; # the driver's, never ours to carry
-    *) cp -L "$so" "$libs/" ;;
-  esac
-done
-echo "$top" >"$libs/tlsph-source-dir.txt" # the TLSPH_SOURCE_DIR compiled into the tests
-echo "[build-cuda] runtime libraries for other machines: $libs ($(du -sh "$libs" | cut -f1))"
 
 # The GPU code's arch: SASS for the prefix's arch must be there.
 if [ -n "$kokkos_sm" ]; then

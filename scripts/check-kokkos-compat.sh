@@ -213,7 +213,9 @@ for f in tests/tst*.hpp; do # through tests/BackendTest.cpp.in, as CMake does, o
   for b in Serial OpenMP; do
     t=$WORK/tu/${n}_$b.cpp
     if [ -f tests/BackendTest.cpp.in ]; then
-      sed -e "s|@TEST_BACKEND@|$b|g" -e "s|@TEST_HEADER@|$TOP/$f|g" tests/BackendTest.cpp.in >"$t"
+      sed -e "s|@TEST_BACKEND@|$b|g" -e "s|@TEST_EXECSPACE@|Kokkos::$b|g" \
+        -e "s|@TEST_MEMSPACE@|Kokkos::Device<Kokkos::$b, Kokkos::$b::memory_space>|g" \
+        -e "s|@TEST_HEADER@|$TOP/$f|g" tests/BackendTest.cpp.in >"$t"
     else
       printf '#include <Kokkos_Core.hpp>\n#define TEST_EXECSPACE Kokkos::%s\n#define TEST_MEMSPACE Kokkos::HostSpace\n#define TEST_CATEGORY %s\n#include "%s"\n' \
         "$b" "$b" "$TOP/$f" >"$t"

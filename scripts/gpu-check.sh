@@ -1,110 +1,142 @@
 #!/usr/bin/env bash
-# Run the CUDA build on a GPU machine: the Cuda-backend unit tests, then the perf harness at
-# 1e5, 1e6 and 1e7 particles (when BUILD_DIR/perf/tlsph_perf exists). Builds nothing.
+# Settle a GPU machine from a bundle of scripts/gpu-bundle.sh, in at most 8 minutes, building
+# nothing: the Cuda unit tests; two short cases (the elastic bar, the Kalthoff-Winkler plate with
+# pre-cracks on a mirror plane) compared field by field with their host references; the perf grid
+# (64,000 and 512,000 particles x the elastic block and the LAMMPS problem x stored and recomputed
+# kernel slopes, 3 repeats each); the kernel launches and copies of one step (Kokkos counters).
 #
-#   scripts/gpu-check.sh [BUILD_DIR]          (default BUILD_DIR: build-cuda, made by build-cuda.sh)
+#   scripts/gpu-check.sh [--dry-run] [BUNDLE]
 #
-# Prints a CSV summary at the end (check,particles,steps,rc,wall_s); the perf harness's own output
-# is printed above it as it comes. Exit status: 0 when the tests and every perf run succeeded.
-# Environment:
-#   TLSPH_GPU_PARTICLES  particle counts (default "100000 1000000 10000000")
-#   TLSPH_GPU_STEPS      steps per perf run, one per count (default "200 100 20")
-#   TLSPH_GPU_TIMEOUT    seconds allowed per perf run (default 120); the tests get 300
-#   TLSPH_GPU_OUT        folder to copy logs and the CSV into (e.g. $OUT on the device machine)
-# Only these files of BUILD_DIR are needed: tests/tlsph_tests_Cuda, perf/tlsph_perf and
-# runtime-libs/ (put on LD_LIBRARY_PATH when a library is missing here, e.g. on a machine without
-# this project's Debian packages).
-# Tests that read files of the source tree find them at the path compiled in (TLSPH_SOURCE_DIR);
-# when that path does not exist here, it is made a link to this checkout (where permitted).
+# BUNDLE: an unpacked bundle folder or its .tar.xz (default build-gpu-bundle/tlsph-cuda, or
+# build-gpu-bundle/tlsph-host with --dry-run). --dry-run runs the same steps on the host bundle
+# (`gpu-bundle.sh --host`) with small perf sizes: CI runs it, so the script is known to work before
+# a GPU is lent. Results: at most 8 files in $TLSPH_GPU_OUT (default $OUT, else a new temporary
+# folder): gpu-check.log, unit.log, cases.txt, perf.csv, perf.log, counters.txt, summary.txt.
+# Exit status 0 when every part passed.
+# Environment: TLSPH_GPU_STEPS (perf steps, default 100; 5 in a dry run), TLSPH_GPU_PARTICLES
+# (default "64000,512000"; "8000" in a dry run), TLSPH_GPU_RTOL (case tolerance, default 1e-12).
 set -uo pipefail
 top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-build=${1:-$top/build-cuda}
-read -ra particles <<<"${TLSPH_GPU_PARTICLES:-100000 1000000 10000000}"
-read -ra steps <<<"${TLSPH_GPU_STEPS:-200 100 20}"
-per_run=${TLSPH_GPU_TIMEOUT:-120}
-out=${TLSPH_GPU_OUT:-}
-[ -n "$out" ] && mkdir -p "$out"
-say() { printf '[gpu-check] %s\n' "$*"; }
+dry=0
+if [ "${1:-}" = "--dry-run" ]; then dry=1; shift; fi
+kind=$([ $dry = 1 ] && echo host || echo cuda)
+bundle=${1:-$top/build-gpu-bundle/tlsph-$kind}
+out=${TLSPH_GPU_OUT:-${OUT:-$(mktemp -d)}}
+mkdir -p "$out"
+log=$out/gpu-check.log
+: >"$log"
+say() { printf '[gpu-check] %s\n' "$*" | tee -a "$log" >&2; }
+show() { sed 's/^/[gpu-check]   /' "$@" | tee -a "$log" >&2; } # a file's lines, indented
+t_start=$SECONDS
 
-tests=$build/tests/tlsph_tests_Cuda
-perf=$build/perf/tlsph_perf
-[ -x "$tests" ] || { say "ERROR: $tests not found (build it with scripts/build-cuda.sh)"; exit 1; }
-# The libraries build-cuda.sh collected are used only when this machine lacks some of them.
-if ldd "$tests" 2>/dev/null | grep -q 'not found' && [ -d "$build/runtime-libs" ]; then
-  export LD_LIBRARY_PATH=$build/runtime-libs${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
-  say "using the libraries in $build/runtime-libs"
+if [ -f "$bundle" ] && [[ "$bundle" == *.tar.xz ]]; then
+  unpacked=$(mktemp -d)
+  tar -C "$unpacked" -xJf "$bundle" || { say "ERROR: cannot unpack $bundle"; exit 1; }
+  bundle=$(ls -d "$unpacked"/tlsph-*)
+fi
+[ -d "$bundle/bin" ] || { say "ERROR: $bundle is not a bundle (make one with scripts/gpu-bundle.sh)"; exit 1; }
+export LD_LIBRARY_PATH=$bundle/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}
+tlsph=$bundle/bin/tlsph
+perf=$bundle/bin/tlsph_perf
+tests=$(ls "$bundle"/bin/tlsph_tests_* | head -n 1)
+steps=${TLSPH_GPU_STEPS:-$([ $dry = 1 ] && echo 5 || echo 100)}
+sizes=${TLSPH_GPU_PARTICLES:-$([ $dry = 1 ] && echo 8000 || echo 64000,512000)}
+rtol=${TLSPH_GPU_RTOL:-1e-12}
+python=python3
+/usr/bin/python3 -c 'import h5py' 2>/dev/null && python=/usr/bin/python3
+say "bundle $bundle ($(head -n 1 "$bundle/manifest.txt")), results in $out"
+sed -n '2,3p' "$bundle/manifest.txt" | show
+command -v nvidia-smi >/dev/null 2>&1 &&
+  nvidia-smi --query-gpu=name,memory.total,driver_version,clocks.max.sm --format=csv,noheader 2>&1 | show
+say "host: $(nproc) CPUs; OMP_NUM_THREADS=${OMP_NUM_THREADS:-unset}"
+
+# Tests that read files of the source tree find them at the path compiled in.
+src_dir=$(cat "$bundle/source-dir.txt" 2>/dev/null)
+if [ -n "$src_dir" ] && [ ! -e "$src_dir" ]; then
+  mkdir -p "$(dirname "$src_dir")" 2>/dev/null && ln -s "$top" "$src_dir" 2>/dev/null &&
+    say "linked $src_dir -> $top (the source path compiled into the tests)"
 fi
 
-if command -v nvidia-smi >/dev/null 2>&1; then
-  nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader | sed 's/^/[gpu-check] GPU: /'
-else
-  say "nvidia-smi not found; the tests will say whether a device is usable"
-fi
-missing=$(ldd "$tests" 2>/dev/null | grep 'not found' || true)
-[ -n "$missing" ] && say "WARNING: missing shared libraries for $tests:" && echo "$missing"
-
-# Source tree path compiled into the tests.
-src_dir=$(cat "$build/runtime-libs/tlsph-source-dir.txt" 2>/dev/null ||
-  sed -n 's/^tlsph_SOURCE_DIR:STATIC=//p' "$build/CMakeCache.txt" 2>/dev/null)
-src_dir=${TLSPH_BUILT_SOURCE_DIR:-${src_dir:-$top}}
-if [ ! -e "$src_dir" ] && [ "$src_dir" != "$top" ]; then
-  mkdir -p "$(dirname "$src_dir")" 2>/dev/null && ln -s "$top" "$src_dir" 2>/dev/null \
-    && say "linked $src_dir -> $top (source path compiled into the tests)" \
-    || say "WARNING: $src_dir (compiled-in source path) is missing; tests reading cases/ may fail"
-fi
-
-csv=("check,particles,steps,rc,wall_s")
-status=0
-run_timed() { # name particles steps timeout log cmd...
-  local name=$1 n=$2 s=$3 limit=$4 log=$5
-  shift 5
-  local t0 t1 rc
-  t0=$(date +%s.%N)
-  timeout "$limit" "$@" 2>&1 | tee "$log"
-  rc=${PIPESTATUS[0]}
-  t1=$(date +%s.%N)
-  csv+=("$name,$n,$s,$rc,$(awk -v a="$t0" -v b="$t1" 'BEGIN{printf "%.2f", b-a}')")
-  [ "$rc" = 0 ] || status=1
+declare -A result
+part() { # name, function: runs it, records pass/fail and its time (each binary has its own timeout)
+  local name=$1 t0=$SECONDS rc
+  "$2"
+  rc=$?
+  result[$name]="$([ $rc = 0 ] && echo pass || echo "FAIL (exit $rc)") in $((SECONDS - t0)) s"
+  say "$name: ${result[$name]}"
 }
 
-logdir=${out:-$(mktemp -d)}
-say "running $tests"
-run_timed unit_Cuda "" "" 300 "$logdir/unit_Cuda.log" "$tests" --gtest_color=no
+# 1. Unit tests.
+unit() {
+  timeout 240 "$tests" --gtest_color=no >"$out/unit.log" 2>&1
+  local rc=$?
+  tail -n 3 "$out/unit.log" | show
+  return $rc
+}
+part unit unit
 
-if [ -x "$perf" ]; then
-  for i in "${!particles[@]}"; do
-    n=${particles[$i]}
-    s=${steps[$i]:-${steps[-1]}}
-    say "perf: $perf --particles $n --steps $s"
-    run_timed perf "$n" "$s" "$per_run" "$logdir/perf_$n.log" "$perf" --particles "$n" --steps "$s"
+# 2. Short cases against the host references.
+cases_check() {
+  local bad=0 c name run
+  for c in "$bundle"/cases/*.yaml; do
+    name=$(basename "$c" .yaml)
+    run=$(mktemp -d)
+    echo "== $name"
+    if ! timeout 120 "$tlsph" run "$c" --no-plot --output "$run/out" >"$run/log" 2>&1; then
+      tail -n 5 "$run/log"
+      bad=1
+      continue
+    fi
+    grep '^finished' "$run/log"
+    "$python" "$top/scripts/compare-checkpoints.py" --rtol "$rtol" "$bundle/reference/$name.h5" \
+      "$(ls "$run"/out/checkpoint_*.h5 | sort | tail -n 1)" || bad=1
+    rm -rf "$run"
   done
-  # The sliced pair layout (the GPU default, width 32) against compressed rows (width 1): what
-  # coalescing the pair reads is worth, at the middle size.
-  n=${particles[1]:-${particles[0]}}; s=${steps[1]:-${steps[0]}}
-  say "perf: $perf --particles $n --steps $s --slice-width 1 (compressed rows, for comparison)"
-  run_timed perf_csr "$n" "$s" "$per_run" "$logdir/csr_$n.log" "$perf" --particles "$n" --steps "$s" --slice-width 1
-else
-  say "no $perf: perf runs skipped"
-fi
+  return $bad
+}
+cases() {
+  cases_check >"$out/cases.txt" 2>&1
+  local rc=$?
+  grep -E '^== |^finished|^compare-checkpoints' "$out/cases.txt" | show
+  return $rc
+}
+part cases cases
 
-# The measured throughput next to the model's prediction (perf/README.md, "A model of the step on
-# a GPU"): the recomputed step of the elastic block at ~54 neighbours gathers ~9.9 kB per
-# particle-step from L1/L2 and streams ~1.8 kB from memory; on an H100 the L2 gathers bound it
-# at about 5.6e8 particle-steps/s (memory 1.5e9, FP64 6e9).
-predicted=${TLSPH_GPU_PREDICTED:-5.6e8}
-for log in "$logdir"/perf_*.log; do
-  [ -f "$log" ] || continue
-  line=$(grep -E '^[0-9]+,[0-9.]+,' "$log" | tail -1)
-  [ -n "$line" ] || continue
-  n=$(echo "$line" | cut -d, -f1); ps=$(echo "$line" | cut -d, -f5)
-  say "$n particles: measured $ps particle-steps/s, model $predicted ($(awk -v a="$ps" -v b="$predicted" 'BEGIN{printf "%.2f", a/b}') of it)"
-done
-for log in "$logdir"/csr_*.log; do
-  [ -f "$log" ] || continue
-  line=$(grep -E '^[0-9]+,[0-9.]+,' "$log" | tail -1)
-  [ -n "$line" ] && say "$(echo "$line" | cut -d, -f1) particles, compressed rows: $(echo "$line" | cut -d, -f5) particle-steps/s"
-done
+# 3. The perf grid: elastic block and LAMMPS problem x stored and recomputed slopes.
+perf_grid() {
+  local problem gradient one=$out/perf_one.tmp
+  : >"$out/perf.log"
+  echo "problem,gradient,particles,neighbours_per_particle,steps,seconds,particle_steps_per_second,interactions_per_second" >"$out/perf.csv"
+  for problem in elastic peer; do
+    for gradient in stored recomputed; do
+      timeout 120 "$perf" --particles "$sizes" --steps "$steps" --repeat 3 --gradient "$gradient" \
+        $([ $problem = peer ] && echo --peer) >"$one" 2>&1 || { cat "$one" >>"$out/perf.log"; rm -f "$one"; return 1; }
+      cat "$one" >>"$out/perf.log"
+      grep -E '^[0-9]+,[0-9.]+,' "$one" | sed "s/^/$problem,$gradient,/" >>"$out/perf.csv"
+    done
+  done
+  rm -f "$one"
+  show "$out/perf.csv"
+}
+part perf perf_grid
 
-echo "---- gpu-check summary (CSV) ----"
-printf '%s\n' "${csv[@]}" | tee ${out:+"$out/gpu-check.csv"}
-exit $status
+# 4. Launches, reductions and copies of one step (perf/counters), on the GPU's default source.
+counters() {
+  KOKKOS_PROFILE_LIBRARY=$bundle/lib/libtlsph_kokkos_counters.so KOKKOS_TOOLS_LIBS=$bundle/lib/libtlsph_kokkos_counters.so \
+    timeout 60 "$perf" --particles "${sizes%%,*}" --steps 20 --gradient recomputed >"$out/counters.txt" 2>&1
+  local rc=$?
+  grep -E 'counters|^[0-9]+,' "$out/counters.txt" | show
+  grep -q '\[counters\]' "$out/counters.txt" || { say "no counts: the counters library did not load"; return 1; }
+  return $rc
+}
+part counters counters
+
+{
+  echo "gpu-check $([ $dry = 1 ] && echo '(dry run on the host)') in $((SECONDS - t_start)) s"
+  for k in unit cases perf counters; do echo "$k: ${result[$k]:-not run}"; done
+} >"$out/summary.txt"
+show "$out/summary.txt"
+for k in unit cases perf counters; do
+  [[ "${result[$k]:-}" == pass* ]] || exit 1
+done
+exit 0

@@ -15,4 +15,12 @@ echo "[test] running ctest (main build)"
 (cd "$build" && ctest --output-on-failure -j "$(nproc)")
 echo "[test] running ctest (device-shaped host build: the GPU's code path)"
 (cd "$shaped" && ctest --output-on-failure -j "$(nproc)")
+# The GPU machine's script, run on the host (scripts/gpu-check.sh --dry-run), and the CUDA bundle
+# it would carry there (size and shared-library closure checked) where the CUDA build exists.
+echo "[test] gpu-check dry run on the host bundle"
+bash "$top/scripts/gpu-bundle.sh" --host
+TLSPH_GPU_OUT=$(mktemp -d) bash "$top/scripts/gpu-check.sh" --dry-run
+if [ -x "${TLSPH_CUDA_BUILD_DIR:-$top/build-cuda}/tlsph" ]; then
+  bash "$top/scripts/gpu-bundle.sh"
+fi
 echo "[test] setup, build and tests took $((SECONDS - t0)) s"
