@@ -253,13 +253,16 @@ TEST(InputChecks, BadArgumentsExitWithOneAndOneLine)
              {"check " + good + " --bogus", "The following argument was not expected: --bogus"},
              {"run", "case is required"},
              {"check " + good + " --threads abc",
-              "--threads: found 'abc', expected a positive whole number"},
+              "--threads: found 'abc', expected a whole number of threads from 1 to"},
              {"run " + good + " --threads 0",
-              "--threads: found '0', expected a positive whole number"},
+              "--threads: found '0', expected a whole number of threads from 1 to"},
              {"check " + good + " --threads -1",
-              "--threads: found '-1', expected a positive whole number"},
+              "--threads: found '-1', expected a whole number of threads from 1 to"},
              {"check " + good + " --threads=2.5",
-              "--threads: found '2.5', expected a positive whole number"},
+              "--threads: found '2.5', expected a whole number of threads from 1 to"},
+             // More than 4 per usable CPU (99999 threads crashed Kokkos: exit 139).
+             {"check " + good + " --threads 99999",
+              "--threads: found '99999', expected a whole number of threads from 1 to"},
          })
     {
         SCOPED_TRACE(k.args);

@@ -18,11 +18,14 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <thread>
+
+#include <sched.h>
 
 #ifdef TLSPH_HAVE_MPI
 #include <mpi.h>
@@ -183,8 +186,13 @@ int main(int argc, char* argv[])
     run->add_option("case", caseFile, "Case file (YAML)")->required()->check(CLI::ExistingFile);
     run->add_option("-o,--output", options.output,
                     "Output folder (default: output; on --restart, the checkpoint's folder)");
+    // At most 4 threads per CPU this process may use (oversubscribing is for tests; a huge count
+    // would only exhaust the machine).
+    cpu_set_t cpus;
+    int const usableCpus = sched_getaffinity(0, sizeof(cpus), &cpus) == 0 ? CPU_COUNT(&cpus) : 1;
+    long const maxThreads = 4L * std::max(usableCpus, 1);
     CLI::Validator const positiveThreads(
-        [](std::string& text)
+        [maxThreads, usableCpus](std::string& text)
         {
             std::size_t end = 0;
             long value = 0;
@@ -196,9 +204,11 @@ int main(int argc, char* argv[])
             {
                 end = 0;
             }
-            return end == text.size() && value >= 1 && value <= 1 << 20
+            return end == text.size() && value >= 1 && value <= maxThreads
                        ? std::string()
-                       : "found '" + text + "', expected a positive whole number of threads";
+                       : "found '" + text.substr(0, 40) + "', expected a whole number of threads from 1 to " +
+                             std::to_string(maxThreads) + " (4 per CPU this process may use: " +
+                             std::to_string(usableCpus) + ")";
         },
         "N >= 1");
     run->add_option("-t,--threads", threads, "Host threads (default: OMP_NUM_THREADS or all cores)")
