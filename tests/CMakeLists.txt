@@ -55,7 +55,9 @@ foreach(backend ${TLSPH_TEST_BACKENDS})
     endforeach()
   else()
     add_test(NAME unit_${backend} COMMAND tlsph_tests_${backend})
-    set_tests_properties(unit_${backend} PROPERTIES LABELS unit ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
+    # 2 threads each: with PROCESSORS 2, `ctest -j 2` runs it alone (two such jobs on 2 cores spin
+    # in each other's OpenMP barriers: 157 s instead of 30 s, once over 7 minutes).
+    set_tests_properties(unit_${backend} PROPERTIES LABELS unit PROCESSORS 2 ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
   endif()
 endforeach()
 
@@ -77,7 +79,7 @@ if(TLSPH_HOST_TESTS)
     TLSPH_BINARY_DIR="${PROJECT_BINARY_DIR}" TLSPH_EXE="$<TARGET_FILE:tlsph_app>")
   target_compile_options(tlsph_host_tests PRIVATE ${TLSPH_WARNINGS})
   add_test(NAME host COMMAND tlsph_host_tests)
-  set_tests_properties(host PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS unit)
+  set_tests_properties(host PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS unit PROCESSORS 2)
 endif()
 
 # The halo exchange and the solver under MPI: mpirun with 2 and 3 ranks (3 oversubscribe a
