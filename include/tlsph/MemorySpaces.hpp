@@ -45,13 +45,6 @@ using DeviceMemorySpace = DeviceShapedSpace;
 using DeviceMemorySpace = Kokkos::DefaultExecutionSpace::memory_space;
 #endif
 
-// Is M (a memory space or a Kokkos::Device) a space whose host mirrors are copies?
-template <class M>
-constexpr bool isDeviceSpace()
-{
-    return !Kokkos::SpaceAccessibility<Kokkos::HostSpace, typename M::memory_space>::accessible;
-}
-
 template <class M, class = void>
 struct NativeLayout
 {
