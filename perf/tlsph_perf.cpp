@@ -57,6 +57,7 @@
 #include <string>
 #include <thread>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace
@@ -310,9 +311,11 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
         Kokkos::Timer timer;
         // Counted by perf/counters (a Kokkos Tools library) when it is loaded: launches, fences,
         // allocations and copies per step (of the first pass).
+        // (The const particles(): the mutable one marks the state changed, and the next step would
+        // measure its limit again, a reduction the run does not make.)
         if (pass == 0)
-            Kokkos::Profiling::pushRegion(
-                fmt::format("tlsph::count:{}:plain TL step, {} particles", steps, built->particles().numOwned));
+            Kokkos::Profiling::pushRegion(fmt::format("tlsph::count:{}:plain TL step, {} particles", steps,
+                                                      std::as_const(*built).particles().numOwned));
         auto status = built->run(1e30, steps);
         if (pass == 0)
             Kokkos::Profiling::popRegion();

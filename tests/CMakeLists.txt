@@ -112,6 +112,9 @@ if(NOT TLSPH_DEVICE_SHAPED_HOST) # the main build's job
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
   add_test(NAME view_layouts COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_view_layouts.py ${PROJECT_SOURCE_DIR})
   set_tests_properties(view_layouts PROPERTIES LABELS unit)
+  # Every kernel of the step launches light-weight (no constant-memory launch with a host wait on CUDA).
+  add_test(NAME step_launches COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_step_launches.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(step_launches PROPERTIES LABELS unit)
 
   # Compile-only check of every source against Kokkos 4.5.1 (+ Kokkos Kernels 4.5.1) and Kokkos 5.2.2
   # headers (scripts/check-kokkos-compat.sh); 77 = those headers could not be fetched (no network).

@@ -1,4 +1,5 @@
 // Total Lagrangian kinematics and forces against exact answers: affine patch test, conservation.
+#include "KokkosEventCounts.hpp"
 #include "SolverSetup.hpp"
 #include "TestHelpers.hpp"
 
@@ -652,3 +653,53 @@ TEST(TLSPH_SUITE(SolverPatch), PackedPairLoopsAgreeWithTheScalarLoops)
                 packed.brokenPairs(), dv, vScale, ds, sScale);
 }
 } // namespace
+
+TEST(TLSPH_SUITE(SolverPatch), PlainStepLaunchesFourKernelsAndWaitsForTheHostOnce)
+{
+    // A plain total Lagrangian step (tlsph/Solver.hpp) is the kick-drift, the kinematics and
+    // stress, the force and kick (parallel_for) and the reduction of the next step's limit with
+    // the step's problems: its one wait for the host. The host's packed pair loops add the
+    // force's packing loop. No deep copy, no fence. Counted through Kokkos Tools over 10 steps
+    // after a first step (which measures its limit with stableTimeStep()), for both gradient
+    // sources, packed and portable loops, and both slice widths.
+    int const steps = 10;
+    for (auto source : sources)
+        for (bool packed : {true, false})
+            for (int sliceWidth : {1, 32})
+            {
+                SCOPED_TRACE(std::string(sourceName(source)) + (packed ? ", packed" : ", portable") +
+                             ", slice width " + std::to_string(sliceWidth));
+                double const dx = 0.1;
+                ParticleBuilder pb(3);
+                pb.addBody(latticeBox(3, {0, 0, 0}, {0.6, 0.6, 0.6}, dx, 0.2, 3), 0, dx, 1000.0, 1.3, {1.0, 0, 0});
+                SolverSettings s;
+                s.dim = 3;
+                s.pairGradient = source;
+                s.packedPairSums = packed;
+                s.pairSliceWidth = sliceWidth;
+                Solver<MemSpace> solver(pb.build<MemSpace>(), {tlsph::test::elasticBody(1000.0, 1e9, 0.3, dx)}, s);
+                ASSERT_TRUE(solver.step().ok());
+                tlsph::test::KokkosEventCounts counted;
+                {
+                    tlsph::test::CountKokkosEvents counting;
+                    for (int n = 0; n < steps; ++n)
+                        ASSERT_TRUE(solver.step().ok());
+                    counted = counting.result();
+                }
+                int const packing = solver.packedPairLoops() ? 1 : 0;
+                EXPECT_EQ(counted.forLaunches, (3 + packing) * steps);
+                EXPECT_EQ(counted.reduceLaunches, steps);
+                EXPECT_EQ(counted.scanLaunches, 0);
+                EXPECT_EQ(counted.deepCopies, 0);
+                EXPECT_EQ(counted.fences, 0);
+                EXPECT_EQ(counted.hostWaits(), steps);
+            }
+    // The counter sees a fence of tlsph's and a deep copy (so the zeros above are not blind).
+    Kokkos::View<double*, MemSpace> a("a", 4), b("b", 4);
+    tlsph::test::CountKokkosEvents counting;
+    tlsph::fence(ExecSpace(), "tlsph::test");
+    Kokkos::deep_copy(a, b);
+    EXPECT_EQ(counting.result().fences, 1);
+    EXPECT_EQ(counting.result().deepCopies, 1);
+    EXPECT_EQ(counting.result().hostWaits(), 2);
+}

@@ -460,7 +460,7 @@ void Contact<MemorySpace>::update(Particles const& p, double dt, bool searchNow)
     {
         search(p);
         if (timing_)
-            space.fence();
+            tlsph::fence(space, "tlsph::Contact::search timing");
         stats_.searchSeconds += timer.seconds();
     }
     timer.reset();
@@ -474,7 +474,7 @@ void Contact<MemorySpace>::update(Particles const& p, double dt, bool searchNow)
 #endif
         computeForces(p.x, p.v, p.mass, p.body, p.numOwned, dt);
     if (timing_)
-        space.fence();
+        tlsph::fence(space, "tlsph::Contact::force timing");
     ++stats_.updates;
     stats_.forceSeconds += timer.seconds();
 }

@@ -124,7 +124,7 @@ class HaloExchange
         using exec = typename MemorySpace::execution_space;
         std::size_t offset = 0;
         (copyRows<true>(fields, width, offset), ...);
-        exec().fence(); // the packed buffer is complete before MPI reads it
+        tlsph::fence(exec(), "tlsph::HaloExchange::pack"); // the packed buffer is complete before MPI reads it
         double* sendData = sendBuffer_.data();
         double* receiveData = receiveBuffer_.data();
         if (!deviceBuffers_)
@@ -148,7 +148,7 @@ class HaloExchange
             Kokkos::deep_copy(receiveBuffer_, receiveHost_);
         offset = 0;
         (copyRows<false>(fields, width, offset), ...);
-        exec().fence();
+        tlsph::fence(exec(), "tlsph::HaloExchange::unpack");
         bytesSent_ += double(rowsSent() * width * sizeof(double));
         ++exchanges_;
     }

@@ -6,6 +6,7 @@
 //  - Kokkos 5 needs C++20 (handled in CMakeLists.txt).
 //  - atomics: Kokkos::atomic_increment/atomic_decrement are deprecated in 4.x and gone in 5, while
 //    atomic_inc/atomic_dec do not exist in 3.4: write Kokkos::atomic_add(p, 1) / atomic_sub(p, 1).
+//  - fences: named, and seen by Kokkos Tools, from 3.5 on; 3.4's call no Tools callback.
 // scripts/check-kokkos-compat.sh compile-checks all sources against Kokkos 4.5.1 and 5.2.2.
 #include <Kokkos_Core.hpp>
 
@@ -54,6 +55,20 @@ inline void initializeKokkos(int threads)
     if (threads > 0)
         args.num_threads = threads;
     Kokkos::initialize(args);
+#endif
+}
+
+// A fence of one execution space instance that Kokkos Tools see (perf/counters counts them):
+// from Kokkos 3.5 on a named fence (kokkosp_begin_fence); on 3.4, whose fences call no Tools
+// callback, also the profile event "tlsph::fence:<label>".
+template <class ExecutionSpace>
+void fence(ExecutionSpace const& space, std::string const& label)
+{
+#if KOKKOS_VERSION >= 30500
+    space.fence(label);
+#else
+    Kokkos::Profiling::markEvent("tlsph::fence:" + label);
+    space.fence();
 #endif
 }
 

@@ -384,7 +384,7 @@ buildNeighborList(ExecutionSpace const& space, PositionView const& x, RadiusView
             PairIndex p = offsets(i);
             Impl::visitNeighbors(cells, x, radius, body, opt, i, [&](int j) { indices(p++) = j; });
         });
-    space.fence();
+    tlsph::fence(space, "tlsph::NeighborList::build");
     return list;
 }
 
@@ -490,7 +490,7 @@ NeighborList<MemorySpace> sliceNeighborList(ExecutionSpace const& space, Neighbo
             if (s == slices - 1)
                 offsets(n) = sliceStart(slices);
         });
-    space.fence();
+    tlsph::fence(space, "tlsph::NeighborList::slice");
     return out;
 }
 } // namespace tlsph

@@ -3,15 +3,16 @@
 // SPH for comparison) with velocity-Verlet (kick-drift-kick) time integration.
 //
 // One total Lagrangian step, from (x^n, v^n, a^n, sigma^n) and dt = CFL min_I h_I / (c_I + |v_I|)
-// of that state, is three kernels and one synchronisation:
+// of that state, is four kernels and one synchronisation:
 //   kick-drift         v^n+1/2 = v^n + dt/2 a^n (constraints at t + dt/2), x^n+1 = x^n + dt v^n+1/2
 //                      (tlsph/step/KickDrift.hpp)
 //   kinematics-stress  F^n+1, Fdot from the reference neighbourhood (eq. 57-58); L = Fdot
 //                      (F^n+1/2)^-1, d = sym L, w = skew L; stress update; P = J sigma F^-T;
 //                      e += dt/(2 rho0) (P^n + P^n+1) : Fdot (eq. 56)   (tlsph/step/KinematicsStress.hpp)
 //   force-kick         a^n+1 from the momentum equation, v^n+1 = v^n+1/2 + dt/2 a^n+1
-//                      (constraints at t + dt), and the next dt reduced with the step's problems
-//                      (tlsph/step/ForceKick.hpp): the one wait for the host.
+//                      (constraints at t + dt), each particle's next limit (tlsph/step/ForceKick.hpp)
+//   step limit         the next dt reduced with the step's problems (tlsph/step/StepLimit.hpp):
+//                      the one wait for the host.
 // Mirror planes, contact and pair failure add their own kernels between these. Energies and
 // momenta are per-particle accumulators summed in a fixed order only when asked for. Every
 // neighbour loop is a gather (sum in registers, one write per particle): no atomics on sums, so
@@ -257,9 +258,11 @@ class Solver
     void launchKinematicsStress(double dt, bool movedBlocks);
     void refreshGhostStressState();         // F, P, failed (and Q, r) of the mirror particles
     void refreshGhostFactors();             // Q, r of the mirror particles (the factored force)
-    // Forces and (kick) the second half kick; returns the next step's limit (before CFL) with
-    // its particle, and the first problem StepFlags held (StepFlags::none if none).
-    std::pair<Kokkos::MinLoc<double, int>::value_type, int> forceKick(double dt, double t, bool kick);
+    // Forces and (kick) the second half kick, with each particle's next limit in stepLimit_.
+    void forceKick(double dt, double t, bool kick);
+    // The next step's limit (before CFL) with its particle, and the first problem StepFlags held
+    // (StepFlags::none if none): the step's one wait for the host (tlsph/step/StepLimit.hpp).
+    std::pair<Kokkos::MinLoc<double, int>::value_type, int> reduceStepLimit();
     template <int Dim>
     RecomputedGradient<Dim, MemorySpace> recomputedGradient() const;
     template <int Dim>
@@ -330,6 +333,7 @@ class Solver
     CorrectedGradient<device_type> grad_; // rows sized for the ghosts too (mirrors of their sources)
     typename Views<MemorySpace>::Vector hourglassForce_; // last hourglass force, for the work
     Kokkos::View<double*, MemorySpace> hourglassWork_, externalWork_; // per particle, accumulated
+    Kokkos::View<double*, MemorySpace> stepLimit_; // per owned particle, the force-kick's next limit
     Kokkos::View<double*, MemorySpace> radius_;
     Kokkos::View<double*, MemorySpace> currentVolume_; // updated Lagrangian: m / rho at the last list build
     bool anyUpdatedLagrangian_ = false;

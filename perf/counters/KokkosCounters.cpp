@@ -1,6 +1,11 @@
 // A Kokkos Tools library that counts what a step costs a GPU beside its arithmetic: kernel
 // launches (parallel_for, parallel_reduce, parallel_scan; every reduction is also a host
-// synchronisation on a GPU), fences, allocations and deep copies (with their bytes).
+// synchronisation on a GPU), fences, allocations and deep copies (with their bytes), and the
+// host waits they add up to: every reduction into a host result, every deep copy (Kokkos'
+// two-argument deep_copy fences) and every fence of tlsph's own (tlsph::fence,
+// include/tlsph/KokkosCompat.hpp: named "tlsph::...", and on Kokkos 3.4, whose fences call no
+// Tools callback, also the profile event "tlsph::fence:<label>"). Kokkos' own fences, inside the
+// reductions and copies, are not counted again.
 //
 //   KOKKOS_PROFILE_LIBRARY=build/perf/libtlsph_kokkos_counters.so tlsph_perf ...   (Kokkos 3.x)
 //   KOKKOS_TOOLS_LIBS=build/perf/libtlsph_kokkos_counters.so tlsph_perf ...        (4.x, 5.x)
@@ -9,6 +14,7 @@
 // one around its timed steps) and prints, when the region ends, the counts per step and the
 // kernels launched most often, to stderr:
 //   [counters] <what>: per step 8.00 launches (2.00 for, 6.00 reduce, 0.00 scan), ...
+//   [counters] <what>: per step 1.00 host waits (1.00 reductions, 0.00 deep copies, 0.00 fences)
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
@@ -63,6 +69,11 @@ void report(Region const& r)
                  r.what.c_str(), launches / s, counts.forLaunches / s, counts.reduceLaunches / s,
                  counts.scanLaunches / s, counts.fences / s, counts.allocations / s,
                  counts.allocatedBytes / s, counts.deepCopies / s, counts.copiedBytes / s, s);
+    std::fprintf(stderr,
+                 "[counters] %s: per step %.2f host waits (%.2f reductions, %.2f deep copies, %.2f "
+                 "fences)\n",
+                 r.what.c_str(), (counts.reduceLaunches + counts.deepCopies + counts.fences) / s,
+                 counts.reduceLaunches / s, counts.deepCopies / s, counts.fences / s);
     std::vector<std::pair<long, std::string>> top;
     for (auto const& [label, n] : counts.perLabel)
         top.emplace_back(n, label);
@@ -96,13 +107,24 @@ extern "C"
         launch(name, &Counts::scanLaunches);
     }
     void kokkosp_end_parallel_scan(std::uint64_t const) {}
-    void kokkosp_begin_fence(char const*, std::uint32_t const, std::uint64_t* id)
+    void kokkosp_begin_fence(char const* name, std::uint32_t const, std::uint64_t* id)
     {
         *id = 0;
-        if (depth > 0)
+        if (depth > 0 && name && std::strncmp(name, "tlsph::", 7) == 0)
+        {
             ++counts.fences;
+            ++counts.perLabel[std::string("fence ") + name];
+        }
     }
     void kokkosp_end_fence(std::uint64_t const) {}
+    void kokkosp_profile_event(char const* name)
+    {
+        if (depth > 0 && name && std::strncmp(name, "tlsph::fence:", 13) == 0)
+        {
+            ++counts.fences;
+            ++counts.perLabel[std::string("fence ") + (name + 13)];
+        }
+    }
     void kokkosp_allocate_data(SpaceHandle const, char const*, void const* const,
                                std::uint64_t const size)
     {

@@ -1,6 +1,8 @@
 #pragma once
 // Fenced, labelled timing of one phase of the solver into an accumulator; nothing (no fence, no
 // wait for the device) when timings are off (SolverSettings::timePhases).
+#include <tlsph/KokkosCompat.hpp>
+
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
 
@@ -19,7 +21,7 @@ struct PhaseTimer
     {
         if (!sink)
             return;
-        ExecutionSpace().fence();
+        tlsph::fence(ExecutionSpace(), "tlsph::PhaseTimer");
         *sink += timer.seconds();
     }
 };

@@ -17,7 +17,7 @@ double Solver<MemorySpace>::allocatedBytes() const
              b(hourglassWeight_);
     total += b(grad_.g) + b(grad_.w) + b(grad_.shepard) + b(grad_.gradShepard) + b(grad_.B) + b(grad_.status);
     total += b(rowA_) + b(rowC_) + b(stressQ_) + b(stressR_) + b(neighbourBlocks_) + b(gradientOptions_) + b(bodies_);
-    total += b(hourglassForce_) + b(hourglassWork_) + b(externalWork_) + b(radius_) + b(rowLostPair_);
+    total += b(hourglassForce_) + b(hourglassWork_) + b(externalWork_) + b(stepLimit_) + b(radius_) + b(rowLostPair_);
     total += b(flags_.values) + b(brokenCount_) + b(pairIntegrity_) + b(pairIntegrityChange_) + b(fractureWork_) +
              b(rowIntegrityChanged_);
     total += b(ghosts_.source) + b(ghosts_.reflection) + b(ghosts_.centre) + b(ghosts_.ghostOf);

@@ -165,6 +165,7 @@ void Solver<MemorySpace>::setup()
     hourglassForce_ = typename Views<MemorySpace>::Vector("tlsph::Solver::hourglassForce", n);
     hourglassWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::hourglassWork", n);
     externalWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::externalWork", n);
+    stepLimit_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::stepLimit", n);
     flags_ = StepFlags<MemorySpace>("tlsph::Solver::flags");
     brokenCount_ = Kokkos::View<long[1], MemorySpace>("tlsph::Solver::brokenCount");
     rowLostPair_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::rowLostPair", numRows_);

@@ -8,6 +8,8 @@
 #include <tlsph/step/ForceKick.hpp>
 #include <tlsph/step/KickDrift.hpp>
 #include <tlsph/step/KinematicsStress.hpp>
+#include <tlsph/step/StepLaunch.hpp>
+#include <tlsph/step/StepLimit.hpp>
 #include <tlsph/step/TotalLagrangianForce.hpp>
 #include <tlsph/step/UpdatedLagrangian.hpp>
 
@@ -45,15 +47,14 @@ void Solver<MemorySpace>::kickDrift(double dt, double t, double* maxMove2)
             k.kinematicsBlocks = neighbourBlocks_.data();
             k.kinematicsChunkShift = kinematicsChunkShift_;
         }
-        Kokkos::RangePolicy<execution_space> policy(execution_space(), 0, p_.numOwned);
         if (maxMove2)
         {
             k.searchPositions = contact_.searchPositions();
-            Kokkos::parallel_reduce("tlsph::Solver::kickDrift", policy, k, Kokkos::Max<double>(*maxMove2));
+            stepReduce("tlsph::Solver::kickDrift", execution_space(), 0, p_.numOwned, k, Kokkos::Max<double>(*maxMove2));
         }
         else
         {
-            Kokkos::parallel_for("tlsph::Solver::kickDrift", policy, k);
+            stepFor("tlsph::Solver::kickDrift", execution_space(), 0, p_.numOwned, k);
         }
     };
     switch (settings_.dim)
@@ -74,7 +75,6 @@ template <class MemorySpace>
 void Solver<MemorySpace>::launchKinematicsStress(double dt, bool movedBlocks)
 {
     Impl::PhaseTimer<execution_space> t(timers_.kinematicsStress, settings_.timePhases);
-    Kokkos::RangePolicy<execution_space> policy(execution_space(), 0, p_.numOwned);
     ParticleStress<MemorySpace> stress(p_, bodies_);
     if (anyUpdatedLagrangian_)
     {
@@ -88,7 +88,7 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt, bool movedBlocks)
         k.stress = stress;
         k.flags = flags_;
         k.dt = dt;
-        Kokkos::parallel_for("tlsph::Solver::kinematicsStress", policy, k);
+        stepFor("tlsph::Solver::kinematicsStress", execution_space(), 0, p_.numOwned, k);
         return;
     }
     withKernels(
@@ -129,7 +129,7 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt, bool movedBlocks)
                     k.mass = p_.mass;
                     k.rho0 = p_.rho0;
                 }
-                Kokkos::parallel_for("tlsph::Solver::kinematicsStress", policy, k);
+                stepFor("tlsph::Solver::kinematicsStress", execution_space(), 0, p_.numOwned, k);
             };
             // Bodies without cohesive pairs run the kernel that reads nothing more per pair.
             if (anyCohesive_)
@@ -153,13 +153,10 @@ void Solver<MemorySpace>::computeKinematicsStress(double dt, StepStatus& status)
 }
 
 template <class MemorySpace>
-std::pair<Kokkos::MinLoc<double, int>::value_type, int> Solver<MemorySpace>::forceKick(double dt, double t,
-                                                                                       bool kick)
+void Solver<MemorySpace>::forceKick(double dt, double t, bool kick)
 {
     Impl::PhaseTimer<execution_space> timer(timers_.forceKick, settings_.timePhases);
     double const ramp = settings_.rampTime > 0.0 ? (t < settings_.rampTime ? t / settings_.rampTime : 1.0) : 1.0;
-    Kokkos::MinLoc<double, int>::value_type limit;
-    int problem = StepFlags<MemorySpace>::none;
     auto launch = [&](auto const& forces, auto dimTag)
     {
         constexpr int Dim = decltype(dimTag)::value;
@@ -185,18 +182,14 @@ std::pair<Kokkos::MinLoc<double, int>::value_type, int> Solver<MemorySpace>::for
             k.contactForce = contact_.forces();
             k.contactSpringSum = contact_.springSums();
         }
-        k.flags = flags_;
+        k.stepLimit = stepLimit_;
         k.dt = dt;
         k.halfDt = 0.5 * dt;
         k.ramp = ramp;
         k.kick = kick;
         for (int c = 0; c < 3; ++c)
             k.bodyForce[c] = c < Dim ? settings_.bodyForce[c] : 0.0;
-        Kokkos::parallel_reduce("tlsph::Solver::forceKick",
-                                Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned), k,
-                                Kokkos::MinLoc<double, int>(limit));
-        if (limit.val == decltype(k)::problemLimit)
-            problem = limit.loc;
+        stepFor("tlsph::Solver::forceKick", execution_space(), 0, p_.numOwned, k);
     };
     if (anyUpdatedLagrangian_)
     {
@@ -219,7 +212,7 @@ std::pair<Kokkos::MinLoc<double, int>::value_type, int> Solver<MemorySpace>::for
             launch(UpdatedLagrangianForceOf<3, decltype(f)>{f}, std::integral_constant<int, 3>());
             break;
         }
-        return {limit, problem};
+        return;
     }
     withKernels(
         [&](auto const& grad)
@@ -271,6 +264,18 @@ std::pair<Kokkos::MinLoc<double, int>::value_type, int> Solver<MemorySpace>::for
             }
             launchCohesive(std::false_type());
         });
+}
+
+template <class MemorySpace>
+std::pair<Kokkos::MinLoc<double, int>::value_type, int> Solver<MemorySpace>::reduceStepLimit()
+{
+    Impl::PhaseTimer<execution_space> timer(timers_.forceKick, settings_.timePhases);
+    StepLimitReduction<MemorySpace> r;
+    r.stepLimit = stepLimit_;
+    r.flags = flags_;
+    Kokkos::MinLoc<double, int>::value_type limit;
+    stepReduce("tlsph::Solver::stepLimit", execution_space(), 0, p_.numOwned, r, Kokkos::MinLoc<double, int>(limit));
+    int const problem = limit.val == r.problemLimit ? limit.loc : StepFlags<MemorySpace>::none;
     return {limit, problem};
 }
 
@@ -286,8 +291,8 @@ double Solver<MemorySpace>::stableTimeStep() const
     auto energy = p_.energy;
     Kokkos::View<double*, MemorySpace> springs = contact_.active() ? contact_.springSums() : Kokkos::View<double*, MemorySpace>();
     Kokkos::MinLoc<double, int>::value_type limit;
-    Kokkos::parallel_reduce(
-        "tlsph::Solver::stableTimeStep", Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned),
+    stepReduce(
+        "tlsph::Solver::stableTimeStep", execution_space(), 0, p_.numOwned,
         KOKKOS_LAMBDA(int i, Kokkos::MinLoc<double, int>::value_type& m) {
             double dt = Impl::particleStepLimit(bodies, body, h, v, rho, rho0, energy, i);
             if (dt > 0.0 && springs.extent(0) > 0)
@@ -337,9 +342,9 @@ void Solver<MemorySpace>::exchangeMotion()
     auto x = p_.x;
     auto X = p_.X;
     auto u = p_.u;
-    Kokkos::parallel_for(
-        "tlsph::Solver::haloDisplacement",
-        Kokkos::RangePolicy<execution_space>(execution_space(), p_.numOwned, ghosts_.numSources), KOKKOS_LAMBDA(int i) {
+    stepFor(
+        "tlsph::Solver::haloDisplacement", execution_space(), p_.numOwned, ghosts_.numSources,
+        KOKKOS_LAMBDA(int i) {
             for (int c = 0; c < 3; ++c)
                 u(i, c) = x(i, c) - X(i, c);
         });
@@ -364,8 +369,8 @@ void Solver<MemorySpace>::exchangeStressState(bool flagFailures)
     auto before = haloFailed_;
     auto flags = flags_;
     int const n = p_.numOwned;
-    Kokkos::parallel_for(
-        "tlsph::Solver::haloFailures", Kokkos::RangePolicy<execution_space>(execution_space(), 0, before.extent(0)),
+    stepFor(
+        "tlsph::Solver::haloFailures", execution_space(), 0, int(before.extent(0)),
         KOKKOS_LAMBDA(int k) {
             if (failed(n + k) != before(k))
             {
@@ -386,8 +391,7 @@ void Solver<MemorySpace>::refreshForces()
     exchangeStressState();
     refreshGhostStressState();
     contact_.apply(p_, 0.0); // contact between bodies
-    auto const result = forceKick(0.0, time_, false);
-    (void)result;
+    forceKick(0.0, time_, false);
     dtNextValid_ = false; // the state was set from outside: the next step measures its limit
 }
 
@@ -413,9 +417,9 @@ void Solver<MemorySpace>::imposeAffineDeformation(Mat3 const& A, Vec3 const& b)
     auto x = p_.x;
     auto u = p_.u;
     auto v = p_.v;
-    Kokkos::parallel_for(
-        "tlsph::Solver::imposeAffineDeformation",
-        Kokkos::RangePolicy<execution_space>(execution_space(), 0, p_.numOwned), KOKKOS_LAMBDA(int i) {
+    stepFor(
+        "tlsph::Solver::imposeAffineDeformation", execution_space(), 0, p_.numOwned,
+        KOKKOS_LAMBDA(int i) {
             Vec3 const Xi = loadVector(X, i);
             Vec3 xi = A * Xi;
             for (int c = 0; c < 3; ++c)
@@ -537,7 +541,8 @@ StepStatus Solver<MemorySpace>::step()
         Impl::PhaseTimer<execution_space> t(timers_.contact, settings_.timePhases);
         contact_.apply(p_, dt, maxMove2); // contact between bodies: its forces, for the force kernel
     }
-    auto const [limit, problem] = forceKick(dt, time_ + dt, true);
+    forceKick(dt, time_ + dt, true);
+    auto const [limit, problem] = reduceStepLimit();
     // The step's one wait for the host: on many ranks also its one global reduction.
     StepReduction const all = reduceStep(limit, problem != StepFlags<MemorySpace>::none);
     if (all.problemRank != StepReduction::noProblem)

@@ -21,6 +21,7 @@
 // compilers without the extensions, keep the scalar loops (TLSPH_PACKED_PAIR_SUMS undefined).
 #include <tlsph/Types.hpp>
 #include <tlsph/step/DenseRows.hpp>
+#include <tlsph/step/StepLaunch.hpp>
 
 #include <Kokkos_Core.hpp>
 
@@ -50,8 +51,8 @@ void packNeighbourBlocks(ExecSpace const& space, int owned, int total, DenseTens
 {
     double* const out = blocks.data();
     int const stride = owned > 0 ? owned : total;
-    Kokkos::parallel_for(
-        "tlsph::packNeighbourBlocks", Kokkos::RangePolicy<ExecSpace>(space, 0, stride), KOKKOS_LAMBDA(int first) {
+    stepFor(
+        "tlsph::packNeighbourBlocks", space, 0, stride, KOKKOS_LAMBDA(int first) {
             for (int j = first; j < total; j += stride)
             {
                 double* const b = out + PairIndex(NeighbourBlock::size) * j;
@@ -131,8 +132,8 @@ void packKinematicsBlocks(ExecSpace const& space, int begin, int end, DenseVecto
                           Kokkos::View<double*, MemorySpace> const& blocks, int shift)
 {
     double* const out = blocks.data();
-    Kokkos::parallel_for(
-        "tlsph::packKinematicsBlocks", Kokkos::RangePolicy<ExecSpace>(space, begin, end), KOKKOS_LAMBDA(int j) {
+    stepFor(
+        "tlsph::packKinematicsBlocks", space, begin, end, KOKKOS_LAMBDA(int j) {
             for (int c = 0; c < 3; ++c)
                 storeKinematicsBlock(out, shift, j, c, X(j, c), u(j, c), v(j, c));
         });
