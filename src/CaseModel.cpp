@@ -1,4 +1,5 @@
 #include "CaseModel.hpp"
+#include "NumberText.hpp"
 
 #include "MeshFill.hpp"
 
@@ -1010,24 +1011,18 @@ void readParticleFile(CaseBody const& b, int dim, std::function<void(Point3 cons
         std::string cell;
         while (std::getline(ss, cell, ','))
         {
-            try
+            double value = 0.0;
+            NumberText const read = readNumber(cell, value);
+            if (read != NumberText::Number)
             {
-                std::size_t pos = 0;
-                vals.push_back(std::stod(cell, &pos));
+                std::string const column =
+                    vals.size() < cols.size() ? cols[vals.size()] : "column " + std::to_string(vals.size() + 1);
+                std::string const shown = cell.size() > 40 ? cell.substr(0, 40) + "..." : cell;
+                failParticleFile(b, lineNo,
+                                 fmt::format("found {} = {} ({}), expected a finite number in every column",
+                                             column, shown, whyNotANumber(cell, read)));
             }
-            catch (...)
-            {
-                failParticleFile(
-                    b, lineNo, fmt::format("found '{}', expected a number in every column", cell));
-            }
-            if (!std::isfinite(vals.back()))
-                failParticleFile(
-                    b, lineNo,
-                    fmt::format("found {} = {}, expected a finite number in every column",
-                                vals.size() <= cols.size()
-                                    ? cols[vals.size() - 1]
-                                    : "column " + std::to_string(vals.size()),
-                                vals.back()));
+            vals.push_back(value);
         }
         if (vals.size() != cols.size())
             failParticleFile(b, lineNo,

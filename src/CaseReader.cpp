@@ -1,4 +1,5 @@
 #include "CaseReader.hpp"
+#include "NumberText.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -25,12 +26,20 @@ std::size_t editDistance(std::string const& a, std::string const& b)
     return prev[b.size()];
 }
 
+// A text as a message quotes it: at most 60 characters (a pasted 5 MB value is not echoed).
+std::string shortened(std::string const& text)
+{
+    if (text.size() <= 60)
+        return text;
+    return text.substr(0, 60) + "... (" + std::to_string(text.size()) + " characters)";
+}
+
 std::string describeNode(YAML::Node const& n)
 {
     if (!n.IsDefined() || n.IsNull())
         return "nothing";
     if (n.IsScalar())
-        return "'" + n.Scalar() + "'";
+        return "'" + shortened(n.Scalar()) + "'";
     if (n.IsSequence())
         return "a list of " + std::to_string(n.size()) + " items";
     return "a map";
@@ -203,7 +212,27 @@ void CaseNode::failHere(std::string const& message) const
 
 bool CaseNode::has(std::string const& key) const
 {
-    return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull();
+    if (!node_.IsMap())
+        return false;
+    YAML::Node const n = node_[key];
+    if (!n.IsDefined())
+        return false;
+    // `key:` with nothing after it is not the key left out: an empty `contact:` read as absent
+    // turned contact off, where `contact: {}` turns it on.
+    if (n.IsNull())
+        failNoValue(key);
+    return true;
+}
+
+void CaseNode::failNoValue(std::string const& key) const
+{
+    // At the key's line: an empty value's own mark is where the next line starts.
+    std::string loc = where();
+    for (auto it = node_.begin(); it != node_.end(); ++it)
+        if (it->first.IsScalar() && it->first.Scalar() == key)
+            loc = whereOf(it->first);
+    throw CaseError(loc + ": key '" + keyPath(key) +
+                    "': found nothing (the key has no value), expected a value, or the key left out for its default");
 }
 
 CaseNode CaseNode::child(std::string const& key) const
@@ -244,14 +273,21 @@ void CaseNode::allowOnly(std::vector<std::string> const& allowed) const
         failHere("found " + describeNode(node_) + ", expected a map of keys");
     for (auto it = node_.begin(); it != node_.end(); ++it)
     {
-        std::string const key = it->first.as<std::string>();
+        if (!it->first.IsScalar())
+            throw CaseError(whereOf(it->first) + ": key '" + keyPath("?") + "': found " + describeNode(it->first) +
+                            " as a key, expected a name");
+        std::string const key = it->first.Scalar();
         if (std::find(allowed.begin(), allowed.end(), key) != allowed.end())
+        {
+            if (it->second.IsNull())
+                failNoValue(key);
             continue;
+        }
         std::string const suggestion = didYouMean(key, allowed);
         std::string list;
         for (auto const& a : allowed)
             list += (list.empty() ? "" : ", ") + a;
-        throw CaseError(whereOf(it->first) + ": unknown key '" + keyPath(key) + "'" +
+        throw CaseError(whereOf(it->first) + ": unknown key '" + keyPath(shortened(key)) + "'" +
                         (suggestion.empty() ? "" : " (did you mean '" + suggestion + "'?)") +
                         "; allowed here: " + list);
     }
@@ -312,18 +348,18 @@ std::string CaseNode::Range::describe() const
 
 namespace
 {
-bool parseNumber(std::string const& s, double& v)
+bool parseNumber(std::string const& s, double& v) { return readNumber(s, v) == NumberText::Number; }
+
+// What a scalar that is not a number holds, for a message: 'text' (why).
+std::string describeNotANumber(YAML::Node const& n)
 {
-    try
-    {
-        std::size_t pos = 0;
-        v = std::stod(s, &pos);
-        return pos == s.size() && std::isfinite(v);
-    }
-    catch (...)
-    {
-        return false;
-    }
+    if (!n.IsScalar())
+        return describeNode(n);
+    double v = 0.0;
+    NumberText const what = readNumber(n.Scalar(), v);
+    if (what == NumberText::Number || what == NumberText::NotANumber)
+        return describeNode(n);
+    return describeNode(n) + " (" + whyNotANumber(n.Scalar(), what) + ")";
 }
 
 bool inRange(double v, CaseNode::Range const& r)
@@ -338,7 +374,7 @@ double CaseNode::asDouble(Range range) const
 {
     double v = 0.0;
     if (!node_.IsScalar() || !parseNumber(node_.Scalar(), v))
-        failHere("found " + describeNode(node_) + ", expected " + range.describe());
+        failHere("found " + describeNotANumber(node_) + ", expected " + range.describe());
     if (!inRange(v, range))
         failHere("found " + node_.Scalar() + ", expected " + range.describe());
     return v;
@@ -349,7 +385,7 @@ double CaseNode::getDouble(std::string const& key, Range range) const
     auto const c = child(key);
     double v = 0.0;
     if (!c.node_.IsScalar() || !parseNumber(c.node_.Scalar(), v))
-        fail(key, describeNode(c.node_), range.describe());
+        fail(key, describeNotANumber(c.node_), range.describe());
     if (!inRange(v, range))
         fail(key, c.node_.Scalar(), range.describe());
     return v;
@@ -366,7 +402,7 @@ long CaseNode::getInt(std::string const& key, long lo, long hi) const
     double v = 0.0;
     std::string const expected = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
     if (!c.node_.IsScalar() || !parseNumber(c.node_.Scalar(), v) || v != std::floor(v))
-        fail(key, describeNode(c.node_), expected);
+        fail(key, describeNotANumber(c.node_), expected);
     if (v < double(lo) || v > double(hi))
         fail(key, c.node_.Scalar(), expected);
     return long(v);

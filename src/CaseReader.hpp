@@ -76,6 +76,8 @@ class CaseNode
     [[noreturn]] void failHere(std::string const& message) const;
 
   private:
+    // `key:` with no value (YAML null) is an error at the key's line, never the key left out.
+    [[noreturn]] void failNoValue(std::string const& key) const;
     std::string keyPath(std::string const& key) const;
     std::string whereOf(YAML::Node const& n) const;
     YAML::Node node_;

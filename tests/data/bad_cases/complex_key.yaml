@@ -1,0 +1,14 @@
+# expect: key '?' | as a key | expected a name
+problem: dynamics
+dimension: 1
+bodies:
+  - name: bar
+    shape: box
+    min: [0.0]
+    max: [0.01]
+    spacing: 0.001
+    material: steel_elastic
+time:
+  end_time: 1.0e-6
+? [a, b]  #<<
+: 1

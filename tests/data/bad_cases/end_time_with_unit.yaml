@@ -1,0 +1,12 @@
+# expect: key 'time.end_time' | found '1.0e-6s' (a number followed by 's' | expected a number > 0
+problem: dynamics
+dimension: 1
+bodies:
+  - name: bar
+    shape: box
+    min: [0.0]
+    max: [0.01]
+    spacing: 0.001
+    material: steel_elastic
+time:
+  end_time: 1.0e-6s  #<<
