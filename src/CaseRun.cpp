@@ -898,10 +898,12 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         writeFileAtomically((fs::path(dir) / "probes.json").string(), pj.dump(2) + "\n");
     });
 
-    auto index = [](double t, double interval)
-    { return interval > 0.0 ? long(std::floor(t / interval)) : 0L; };
-    long lastOutput = index(solver.time(), c.output.interval);
-    long lastRow = index(solver.time(), c.output.timeseriesInterval);
+    // The interval an instant falls in, as a double: t / interval above 2^63 (an interval of
+    // 1e-300) overflowed a long, and no frame after the first was written; in double every step
+    // falls in a new interval, so a tiny interval writes every step.
+    auto index = [](double t, double interval) { return interval > 0.0 ? std::floor(t / interval) : 0.0; };
+    double lastOutput = index(solver.time(), c.output.interval);
+    double lastRow = index(solver.time(), c.output.timeseriesInterval);
     double lastErr = 0.0;
     if (restartFile.empty())
     {
@@ -1155,7 +1157,8 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
                             f == "reference_position")
                              ? 24
                              : 8);
-    long const nFrames = long(std::floor(c.endTime / c.output.interval)) + 1;
+    // At most one frame a step (and the first), whatever the interval.
+    double const nFrames = std::min(std::floor(c.endTime / c.output.interval), std::ceil(steps)) + 1.0;
     out += fmt::format("  particles: {}, {} boundary condition(s), {} probe(s)\n", n,
                        c.boundaries.size(), c.probes.size());
     if (ghosts > 0)
@@ -1169,7 +1172,7 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         "  estimated run time: {} on {} thread(s) ({:.3g} s per step, from {} timed steps)\n",
         human(perStep * steps), Kokkos::DefaultExecutionSpace().concurrency(), perStep, timed);
     out += fmt::format(
-        "  estimated memory: {} for the solver state; output: {} frames of {} ({} in all)\n",
+        "  estimated memory: {} for the solver state; output: {:.0f} frames of {} ({} in all)\n",
         bytes(memory), nFrames, bytes(frameBytes), bytes(frameBytes * nFrames));
     if (c.contact.present)
         out += c.contact.enabled ? "  contact: particle_to_particle penalty\n"

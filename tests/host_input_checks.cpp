@@ -311,3 +311,30 @@ TEST(InputChecks, NoKokkosThreadBindingAdviceOnStart)
     EXPECT_EQ(err, "");
 }
 } // namespace
+
+TEST(InputChecks, TinyOutputIntervalsWriteEveryStepWithoutOverflow)
+{
+    // end_time / interval = 2e294: the frame index overflowed a long, so no frame after the first
+    // was written, and `check` announced -9223372036854775807 frames. A frame a step, at most.
+    std::string text = barCase(10) + "  max_steps: 12\n"
+                                           "output:\n"
+                                           "  interval: 1.0e-300\n"
+                                           "  timeseries_interval: 1.0e-300\n";
+    text.replace(text.find("end_time: 1.0e-7"), 16, "end_time: 1.0e-5");
+    auto const file = writeFile("tiny_interval.yaml", text);
+    std::string out, err;
+    ASSERT_EQ(command("check " + file, out, err), 0) << err;
+    auto const at = out.find(" frames of ");
+    ASSERT_NE(at, std::string::npos) << out;
+    auto const start = out.rfind(' ', at - 1) + 1;
+    long const announced = std::stol(out.substr(start, at - start));
+    EXPECT_GE(announced, 2);
+    EXPECT_LE(announced, 13); // the first frame and one a step of at most 12 steps
+    auto const dir = scratchDir() + "/tiny_interval_run";
+    fs::remove_all(dir);
+    auto const summary = tlsph::test::runQuietly(file, dir);
+    ASSERT_EQ(summary.exitCode, 0) << summary.message;
+    ASSERT_GT(summary.steps, 1);
+    std::string const json = slurp(dir + "/summary.json");
+    EXPECT_NE(json.find("\"output_frames\": " + std::to_string(summary.steps + 1) + ","), std::string::npos) << json;
+}
