@@ -20,6 +20,24 @@ namespace tlsph
 {
 namespace
 {
+// A newline or another control character in a name splits the CSV header it heads.
+bool hasControlCharacter(std::string const& text)
+{
+    for (unsigned char c : text)
+        if (c < 0x20 || c == 0x7f)
+            return true;
+    return false;
+}
+
+// The name as a message can show it on one line: control characters as \xNN.
+std::string printable(std::string const& text)
+{
+    std::string out;
+    for (unsigned char c : text)
+        out += (c < 0x20 || c == 0x7f) ? fmt::format("\\x{:02x}", c) : std::string(1, char(c));
+    return out.size() > 60 ? out.substr(0, 60) + "..." : out;
+}
+
 namespace fs = std::filesystem;
 
 char const* const axisNames[3] = {"x", "y", "z"};
@@ -331,6 +349,9 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
     if (!n.yaml().IsMap())
         n.failHere("expected a map of body keys (name, shape, spacing, material, ...)");
     b.name = n.getString("name");
+    if (b.name.empty() || hasControlCharacter(b.name))
+        n.fail("name", "'" + printable(b.name) + "'",
+               "a name of printable characters (it heads columns and labels plots)");
     for (auto const& e : earlier)
         if (e.name == b.name)
             n.fail("name", "'" + b.name + "'",
@@ -487,9 +508,9 @@ CaseProbe parseProbe(CaseNode const& n, int dim, std::vector<CaseProbe> const& e
         n.failHere("expected a map (name, quantity, at or region)");
     n.allowOnly({"name", "quantity", "at", "region", "arrival_from", "expected"});
     p.name = n.getString("name");
-    if (p.name.find_first_of(", \t\"") != std::string::npos)
-        n.fail("name", "'" + p.name + "'",
-               "a name without spaces, commas or quotes (it is a CSV column)");
+    if (p.name.find_first_of(", \t\"") != std::string::npos || hasControlCharacter(p.name))
+        n.fail("name", "'" + printable(p.name) + "'",
+               "a name without spaces, commas, quotes or control characters (it is a CSV column)");
     for (auto const& e : earlier)
         if (e.name == p.name)
             n.fail("name", "'" + p.name + "'", "a name no other probe has");
