@@ -705,7 +705,10 @@ DynamicsCase parseDynamicsCase(CaseNode const& root)
     c.maxSteps = time.getInt("max_steps", 1000000000L, 1, 1000000000000L);
     c.dtFloor = time.getDouble("dt_floor", 0.0, CaseNode::nonNegative());
     if (root.has("gravity"))
+    {
         c.gravity = toPoint(root.getVector("gravity", c.dim));
+        c.gravityWhere = root.child("gravity").where();
+    }
     if (c.axisymmetric && c.gravity[0] != 0.0)
         root.fail("gravity", fmt::format("a radial component {} m/s^2 in an axisymmetric case", c.gravity[0]),
                   "[0, g_z] (a body force along r breaks the symmetry)");

@@ -110,6 +110,7 @@ struct DynamicsCase
     double endTime = 0.0, cfl = 0.3, dtFloor = 0.0, rampTime = 0.0;
     long maxSteps = 1000000000L;
     Point3 gravity{0, 0, 0};
+    std::string gravityWhere; // file:line:col of the `gravity` key
     CaseOutput output;
     CaseCheckpoint checkpoint;
     CaseContact contact;

@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -324,6 +325,25 @@ double pWaveSpeed(BodyModel const& b)
                      b.material.rho0);
 }
 
+// Gravity that moves a particle from rest by more than the smallest smoothing length in the
+// first step (g dt^2 > h): no step size the CFL condition gives can follow it (gravity 1e308
+// was accepted and the run died at step 1).
+void checkGravity(DynamicsCase const& c, double dt)
+{
+    double const g = std::hypot(c.gravity[0], c.gravity[1], c.gravity[2]); // 1e308 squared is inf
+    if (g == 0.0)
+        return;
+    double h = std::numeric_limits<double>::infinity();
+    for (auto const& b : c.bodies)
+        h = std::min(h, b.hFactor * b.spacing);
+    if (std::isfinite(g) && g * dt * dt <= h)
+        return;
+    throw CaseError(fmt::format("{}: key 'gravity': found |g| = {:.4g} m/s^2, which moves a particle by g dt^2 = "
+                                "{:.4g} m in the first step (dt = {:.4g} s); expected |g| <= h / dt^2 = {:.4g} m/s^2 "
+                                "(h = {:.4g} m, the smallest smoothing length)",
+                                c.gravityWhere, g, g * dt * dt, dt, h / (dt * dt), h));
+}
+
 // A step that no run can use, before the first step: zero, not finite, below the case's
 // dt_floor, or so small that end_time needs more than 1e12 steps (a density of 1e-300 gave
 // dt = 0 and a run that never advanced).
@@ -332,7 +352,10 @@ void checkInitialTimeStep(DynamicsCase const& c, CaseSolver const& solver, RunRa
     double const dt = solver.stableTimeStep();
     double const maxSteps = 1e12;
     if (dt > 0.0 && std::isfinite(dt) && dt >= c.dtFloor && c.endTime / dt <= maxSteps)
+    {
+        checkGravity(c, dt);
         return;
+    }
     int const i = solver.timeStepParticle(); // on many ranks: on the rank that owns it, else -1
     std::string who = "the contact springs";
     std::string where = c.file;

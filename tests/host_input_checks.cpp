@@ -338,3 +338,28 @@ TEST(InputChecks, TinyOutputIntervalsWriteEveryStepWithoutOverflow)
     std::string const json = slurp(dir + "/summary.json");
     EXPECT_NE(json.find("\"output_frames\": " + std::to_string(summary.steps + 1) + ","), std::string::npos) << json;
 }
+
+TEST(InputChecks, GravityThatOutrunsTheFirstStepIsRefusedAtItsKey)
+{
+    // gravity 1e308 was accepted and the run died at step 1. The bar's first step is about
+    // 0.3 x 1.2 mm / 5.9 km/s = 6e-8 s: g dt^2 > h = 1.2 mm from about 3e11 m/s^2 on.
+    for (char const* g : {"1.0e308", "1.0e13"})
+    {
+        SCOPED_TRACE(g);
+        auto const file = writeFile("gravity_huge.yaml", barCase(10) + "gravity: [" + g + "]\n");
+        std::string out, err;
+        EXPECT_EQ(command("check " + file, out, err), 1);
+        EXPECT_NE(err.find(file + ":12:10: key 'gravity': found |g| = " + std::string(g == std::string("1.0e308") ? "1e+308" : "1e+13")), std::string::npos) << err;
+        EXPECT_NE(err.find("expected |g| <= h / dt^2"), std::string::npos) << err;
+        auto const dir = scratchDir() + "/gravity_run";
+        fs::remove_all(dir);
+        std::string runErr;
+        EXPECT_EQ(command("run " + file + " --no-plot --output " + dir, out, runErr), 1);
+        EXPECT_EQ(runErr, err);
+        EXPECT_FALSE(fs::exists(dir)) << "run wrote its output folder before refusing";
+    }
+    // Earth's gravity on the same bar runs.
+    auto const file = writeFile("gravity_earth.yaml", barCase(10) + "gravity: [-9.81]\n");
+    std::string out, err;
+    EXPECT_EQ(command("check " + file, out, err), 0) << err;
+}
