@@ -416,9 +416,13 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
         fs::path p(f);
         if (p.is_relative())
             p = fs::path(caseDir) / p;
-        if (!fs::exists(p) || fs::is_directory(p))
-            n.fail("file", "'" + f + "' (no such file: " + p.string() + ")",
-                   b.shape == "mesh" ? "a mesh file (STL, OBJ, PLY, OFF, ...)" : "a particle CSV file");
+        std::string const expected =
+            b.shape == "mesh" ? "a mesh file (STL, OBJ, PLY, OFF, ...)" : "a particle CSV file";
+        if (!fs::exists(p))
+            n.fail("file", "'" + printable(f) + "' (no such file: " + printable(p.string()) + ")", expected);
+        // A pipe or a device (/dev/zero) was read without end.
+        if (!fs::is_regular_file(p))
+            n.fail("file", "'" + printable(f) + "' (not a regular file: a folder, a pipe or a device)", expected);
         b.file = p.string();
         b.fileWhere = n.child("file").where();
         if (b.shape == "mesh")

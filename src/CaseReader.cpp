@@ -2,10 +2,16 @@
 #include "NumberText.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
+
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 namespace tlsph
 {
@@ -138,13 +144,78 @@ int secondDocumentLine(std::string const& file, YAML::Node const& second)
 }
 } // namespace
 
+namespace
+{
+// YAML aliases (*name) are refused: the key checks walk the expanded tree, and 12 nested levels
+// of aliases in a 1 kB file expand to 2^40 nodes (the run hung). Without them the tree is no
+// larger than the text.
+struct AliasFinder : YAML::EventHandler
+{
+    void OnDocumentStart(YAML::Mark const&) override {}
+    void OnDocumentEnd() override {}
+    void OnNull(YAML::Mark const&, YAML::anchor_t) override {}
+    void OnAlias(YAML::Mark const& mark, YAML::anchor_t) override
+    {
+        if (!found)
+            first = mark;
+        found = true;
+    }
+    void OnScalar(YAML::Mark const&, std::string const&, YAML::anchor_t, std::string const&) override {}
+    void OnSequenceStart(YAML::Mark const&, std::string const&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(YAML::Mark const&, std::string const&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+    bool found = false;
+    YAML::Mark first;
+};
+
+// The case file's text: a regular file (a FIFO blocked for ever) of at most maxCaseFileBytes.
+std::string readCaseText(std::string const& file)
+{
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    auto const status = fs::status(file, ec);
+    if (ec || !fs::exists(status))
+        throw CaseError(file + ": cannot open the case file (" + (ec ? ec.message() : "no such file") + ")");
+    if (!fs::is_regular_file(status))
+        throw CaseError(file + ": the case file is not a regular file (a folder, a pipe or a device), expected a "
+                               "YAML file");
+    auto const size = fs::file_size(file, ec);
+    if (ec)
+        throw CaseError(file + ": cannot read the case file's size (" + ec.message() + ")");
+    if (size > CaseNode::maxCaseFileBytes)
+        throw CaseError(file + ": the case file has " + std::to_string(size) + " bytes, expected at most " +
+                        std::to_string(CaseNode::maxCaseFileBytes) +
+                        " (16 MiB): particle positions belong in a particle file (shape: file), surfaces in a mesh");
+    std::ifstream in(file, std::ios::binary);
+    if (!in)
+        throw CaseError(file + ": cannot open the case file (" + std::strerror(errno) + ")");
+    std::string text(std::size_t(size), '\0');
+    in.read(text.data(), std::streamsize(size));
+    text.resize(std::size_t(in.gcount()));
+    return text;
+}
+} // namespace
+
 CaseNode CaseNode::load(std::string const& file)
 {
-    std::ifstream in(file);
-    if (!in)
-        throw CaseError(file + ": cannot open the case file");
+    std::string const text = readCaseText(file);
     try
     {
+        {
+            std::istringstream events(text);
+            YAML::Parser parser(events);
+            AliasFinder aliases;
+            while (parser.HandleNextDocument(aliases) && !aliases.found)
+            {
+            }
+            if (aliases.found)
+                throw CaseError(file + ":" + std::to_string(aliases.first.line + 1) + ":" +
+                                std::to_string(aliases.first.column + 1) +
+                                ": found a YAML alias (*name), expected every value written out: aliases are not "
+                                "read in case files");
+        }
+        std::istringstream in(text);
         std::vector<YAML::Node> const documents = YAML::LoadAll(in);
         YAML::Node const root = documents.empty() ? YAML::Node() : documents.front();
         if (!root.IsMap())

@@ -23,8 +23,10 @@ std::string didYouMean(std::string const& word, std::vector<std::string> const& 
 class CaseNode
 {
   public:
-    // Loads and parses `file`; YAML syntax errors become CaseErrors with the position.
+    // Loads and parses `file`; YAML syntax errors become CaseErrors with the position. The file
+    // must be a regular file of at most maxCaseFileBytes, without YAML aliases.
     static CaseNode load(std::string const& file);
+    static constexpr unsigned long long maxCaseFileBytes = 16ull << 20;
 
     CaseNode(YAML::Node node, std::string file, std::string path);
 

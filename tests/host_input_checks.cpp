@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -362,4 +364,32 @@ TEST(InputChecks, GravityThatOutrunsTheFirstStepIsRefusedAtItsKey)
     auto const file = writeFile("gravity_earth.yaml", barCase(10) + "gravity: [-9.81]\n");
     std::string out, err;
     EXPECT_EQ(command("check " + file, out, err), 0) << err;
+}
+
+TEST(InputChecks, CaseFilesAreRegularBoundedAndWithoutAliases)
+{
+    std::string out, err;
+    // Twelve nested levels of aliases in 1 kB: 2^24 leaves once expanded (the key checks hung).
+    std::string bomb = barCase(10) + "description: &a0 [x, x]\n";
+    for (int k = 1; k <= 12; ++k)
+        bomb += "x" + std::to_string(k) + ": &a" + std::to_string(k) + " [*a" + std::to_string(k - 1) + ", *a" +
+                std::to_string(k - 1) + "]\n";
+    auto const aliases = writeFile("aliases.yaml", bomb);
+    EXPECT_EQ(command("check " + aliases, out, err), 1);
+    EXPECT_NE(err.find(aliases + ":13:10: found a YAML alias (*name)"), std::string::npos) << err;
+    // A pipe blocked for ever; a folder; more than 16 MiB.
+    auto const fifo = scratchDir() + "/case_fifo.yaml";
+    fs::remove(fifo);
+    ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+    EXPECT_EQ(command("check " + fifo, out, err), 1);
+    EXPECT_NE(err.find(fifo + ": the case file is not a regular file"), std::string::npos) << err;
+    fs::remove(fifo);
+    EXPECT_EQ(command("check " + scratchDir(), out, err), 1);
+    EXPECT_NE(err.find("is actually a directory"), std::string::npos) << err;
+    auto const big = writeFile("big.yaml", barCase(10));
+    fs::resize_file(big, (16u << 20) + 1);
+    EXPECT_EQ(command("check " + big, out, err), 1);
+    EXPECT_NE(err.find(big + ": the case file has 16777217 bytes, expected at most 16777216"), std::string::npos)
+        << err;
+    fs::remove(big);
 }
