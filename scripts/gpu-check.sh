@@ -120,7 +120,7 @@ perf_grid() {
 }
 part perf perf_grid
 
-# 4. Launches, reductions and copies of one step (perf/counters), on the GPU's default source.
+# 4. Launches, host waits (reductions, copies, fences) and copies of one step (perf/counters), on the GPU's default source.
 counters() {
   KOKKOS_PROFILE_LIBRARY=$bundle/lib/libtlsph_kokkos_counters.so KOKKOS_TOOLS_LIBS=$bundle/lib/libtlsph_kokkos_counters.so \
     timeout 60 "$perf" --particles "${sizes%%,*}" --steps 20 --gradient recomputed >"$out/counters.txt" 2>&1
