@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +21,17 @@ namespace tlsph
 {
 namespace
 {
+// The squared distance from p (its x, y) to the segment of a pre-crack.
+double distance2ToSegment(Point3 const& p, PreCrack const& c)
+{
+    double const ex = c.to[0] - c.from[0], ey = c.to[1] - c.from[1];
+    double const px = p[0] - c.from[0], py = p[1] - c.from[1];
+    double const length2 = ex * ex + ey * ey;
+    double const t = length2 > 0.0 ? std::clamp((px * ex + py * ey) / length2, 0.0, 1.0) : 0.0;
+    double const dx = px - t * ex, dy = py - t * ey;
+    return dx * dx + dy * dy;
+}
+
 // A newline or another control character in a name splits the CSV header it heads.
 bool hasControlCharacter(std::string const& text)
 {
@@ -285,6 +297,7 @@ void parseBodyPhysics(CaseNode const& n, CaseBody& b)
                 pc.to[d] = to[d];
             }
             b.preCracks.push_back(pc);
+            b.preCrackWheres.push_back(c.where());
         }
     }
     if (m.stressModel == StressModel::NeoHookean &&
@@ -1255,6 +1268,7 @@ CaseParticles buildCaseParticles(DynamicsCase const& c, MemoryLimit const& limit
     struct PlaneCount
     {
         long below = 0, above = 0;
+        long near = 0; // particles within their kernel radius 2h of the plane (they get mirrors)
         std::vector<long> nearOther; // particles within 2h of this plane and of earlier plane e
     };
     std::vector<PlaneCount> planes(c.boundaries.size());
@@ -1270,6 +1284,9 @@ CaseParticles buildCaseParticles(DynamicsCase const& c, MemoryLimit const& limit
     {
         auto const& body = c.bodies[b];
         GlobalId const first = gid;
+        // The nearest particle to each pre-crack (in x, y): a cut farther than 2h from every
+        // particle of its body cuts no pair.
+        std::vector<double> crackDistance2(body.preCracks.size(), std::numeric_limits<double>::infinity());
         double const rho0 = body.model.material.rho0;
         double const latticeMass = rho0 * std::pow(body.spacing, c.dim);
         fillBody(body, c.dim, unsigned(b + 1),
@@ -1290,6 +1307,7 @@ CaseParticles buildCaseParticles(DynamicsCase const& c, MemoryLimit const& limit
                          {
                              planes[k].below += p[bc.axis] <= bc.position;
                              planes[k].above += p[bc.axis] >= bc.position;
+                             planes[k].near += std::fabs(p[bc.axis] - bc.position) < 2.0 * body.hFactor * body.spacing;
                              for (std::size_t e = 0; e < k; ++e)
                              {
                                  auto const& other = c.boundaries[e];
@@ -1301,6 +1319,8 @@ CaseParticles buildCaseParticles(DynamicsCase const& c, MemoryLimit const& limit
                          else
                              selected[k] += bc.region.contains(p, int(b), c.dim);
                      }
+                     for (std::size_t k = 0; k < body.preCracks.size(); ++k)
+                         crackDistance2[k] = std::min(crackDistance2[k], distance2ToSegment(p, body.preCracks[k]));
                      for (std::size_t k = 0; k < c.probes.size(); ++k)
                      {
                          auto const& q = c.probes[k];
@@ -1337,6 +1357,16 @@ CaseParticles buildCaseParticles(DynamicsCase const& c, MemoryLimit const& limit
                             " smaller than its spacing or an empty file, expected at least one "
                             "particle: make the "
                             "body larger or the spacing smaller)");
+        double const reach = 2.0 * body.hFactor * body.spacing;
+        for (std::size_t k = 0; k < body.preCracks.size(); ++k)
+            if (!(crackDistance2[k] < reach * reach))
+                throw CaseError(fmt::format(
+                    "{}: key '{}.pre_cracks[{}]': the cut from ({}, {}) to ({}, {}) m passes {:.4g} m from the "
+                    "nearest particle of body '{}', farther than its kernel radius 2h = {:.4g} m, so it cuts "
+                    "no pair (expected a cut through the body)",
+                    body.preCrackWheres[k], body.path, k, body.preCracks[k].from[0], body.preCracks[k].from[1],
+                    body.preCracks[k].to[0], body.preCracks[k].to[1], std::sqrt(crackDistance2[k]), body.name,
+                    reach));
     }
     out.total = gid;
     for (std::size_t k = 0; k < c.boundaries.size(); ++k)
@@ -1351,6 +1381,12 @@ CaseParticles buildCaseParticles(DynamicsCase const& c, MemoryLimit const& limit
                     "strictly on one side: the plane is the body's mirror, e.g. its face)",
                     bc.where, k, bc.name, axisChoices(c.dim)[bc.axis], bc.position, planes[k].below,
                     planes[k].above));
+            if (planes[k].near == 0)
+                throw CaseError(fmt::format(
+                    "{}: key 'boundary_conditions[{}]': symmetry plane '{}' at {} = {} m is farther than a "
+                    "kernel radius (2h) from every particle, so it mirrors nothing (expected the plane at a "
+                    "body's face, within 2h of its particles)",
+                    bc.where, k, bc.name, axisChoices(c.dim)[bc.axis], bc.position));
             // Mirror particles need one plane per axis within a particle's kernel radius.
             for (std::size_t e = 0; e < k; ++e)
                 {

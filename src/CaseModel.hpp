@@ -50,6 +50,7 @@ struct CaseBody
     BodyModel model;
     int dim = 3;                      // the case's dimension (pair failure relations depend on it)
     std::vector<PreCrack> preCracks; // cuts broken before the first step (body set by solverSettings)
+    std::vector<std::string> preCrackWheres; // file:line:col of each cut
 };
 
 struct CaseBoundary

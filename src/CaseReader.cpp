@@ -146,27 +146,73 @@ int secondDocumentLine(std::string const& file, YAML::Node const& second)
 
 namespace
 {
-// YAML aliases (*name) are refused: the key checks walk the expanded tree, and 12 nested levels
-// of aliases in a 1 kB file expand to 2^40 nodes (the run hung). Without them the tree is no
-// larger than the text.
-struct AliasFinder : YAML::EventHandler
+// YAML aliases (*name) are read with a budget: the key checks walk the tree with every alias
+// expanded, and 12 nested levels of aliases in a 1 kB file expand to 10^12 values (the checks
+// hung). The events of a parse give each anchor's expanded size, so the sum is known in one pass
+// over the text, before any tree is walked.
+struct AliasBudget : YAML::EventHandler
 {
+    static constexpr double limit = 1e7; // values, aliases expanded
+
     void OnDocumentStart(YAML::Mark const&) override {}
     void OnDocumentEnd() override {}
-    void OnNull(YAML::Mark const&, YAML::anchor_t) override {}
-    void OnAlias(YAML::Mark const& mark, YAML::anchor_t) override
+    void OnNull(YAML::Mark const& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
+    void OnAlias(YAML::Mark const& mark, YAML::anchor_t anchor) override
     {
-        if (!found)
-            first = mark;
-        found = true;
+        auto const it = sizes.find(anchor);
+        add(mark, it == sizes.end() ? 1.0 : it->second);
     }
-    void OnScalar(YAML::Mark const&, std::string const&, YAML::anchor_t, std::string const&) override {}
-    void OnSequenceStart(YAML::Mark const&, std::string const&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-    void OnSequenceEnd() override {}
-    void OnMapStart(YAML::Mark const&, std::string const&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
-    void OnMapEnd() override {}
-    bool found = false;
-    YAML::Mark first;
+    void OnScalar(YAML::Mark const& mark, std::string const&, YAML::anchor_t anchor, std::string const&) override
+    {
+        leaf(mark, anchor);
+    }
+    void OnSequenceStart(YAML::Mark const&, std::string const&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override
+    {
+        open.push_back({anchor, 1.0});
+    }
+    void OnSequenceEnd() override { close(); }
+    void OnMapStart(YAML::Mark const&, std::string const&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override
+    {
+        open.push_back({anchor, 1.0});
+    }
+    void OnMapEnd() override { close(); }
+
+    bool exceeded = false;
+    YAML::Mark where; // the alias that passed the limit
+    double total = 0.0;
+
+  private:
+    void leaf(YAML::Mark const& mark, YAML::anchor_t anchor)
+    {
+        if (anchor)
+            sizes[anchor] = 1.0;
+        add(mark, 1.0);
+    }
+    void close()
+    {
+        auto const [anchor, n] = open.back();
+        open.pop_back();
+        if (anchor)
+            sizes[anchor] = n;
+        if (open.empty())
+            total += n;
+        else
+            open.back().second += n;
+    }
+    void add(YAML::Mark const& mark, double n)
+    {
+        (open.empty() ? total : open.back().second) += n;
+        double sum = total;
+        for (auto const& o : open)
+            sum += o.second;
+        if (sum > limit && !exceeded)
+        {
+            exceeded = true;
+            where = mark;
+        }
+    }
+    std::vector<std::pair<YAML::anchor_t, double>> open;
+    std::map<YAML::anchor_t, double> sizes;
 };
 
 // The case file's text: a regular file (a FIFO blocked for ever) of at most maxCaseFileBytes.
@@ -205,15 +251,15 @@ CaseNode CaseNode::load(std::string const& file)
         {
             std::istringstream events(text);
             YAML::Parser parser(events);
-            AliasFinder aliases;
-            while (parser.HandleNextDocument(aliases) && !aliases.found)
+            AliasBudget budget;
+            while (!budget.exceeded && parser.HandleNextDocument(budget))
             {
             }
-            if (aliases.found)
-                throw CaseError(file + ":" + std::to_string(aliases.first.line + 1) + ":" +
-                                std::to_string(aliases.first.column + 1) +
-                                ": found a YAML alias (*name), expected every value written out: aliases are not "
-                                "read in case files");
+            if (budget.exceeded)
+                throw CaseError(file + ":" + std::to_string(budget.where.line + 1) + ":" +
+                                std::to_string(budget.where.column + 1) +
+                                ": found YAML aliases (*name) that expand the case to more than 1e7 values, "
+                                "expected a case of at most 1e7 values with its aliases written out");
         }
         std::istringstream in(text);
         std::vector<YAML::Node> const documents = YAML::LoadAll(in);

@@ -24,7 +24,8 @@ class CaseNode
 {
   public:
     // Loads and parses `file`; YAML syntax errors become CaseErrors with the position. The file
-    // must be a regular file of at most maxCaseFileBytes, without YAML aliases.
+    // must be a regular file of at most maxCaseFileBytes, of at most 1e7 values with its YAML
+    // aliases expanded.
     static CaseNode load(std::string const& file);
     static constexpr unsigned long long maxCaseFileBytes = 16ull << 20;
 
