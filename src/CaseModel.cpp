@@ -488,6 +488,9 @@ CaseBoundary parseBoundary(CaseNode const& n, int dim, std::vector<CaseBody> con
         bc.velocity = toPoint(n.getVector("velocity", dim));
         if (auto c = n.optionalChild("components"))
         {
+            if (c->yaml().IsSequence() && c->yaml().size() == 0)
+                n.fail("components", "an empty list (the condition would prescribe nothing)",
+                       "a list of one or more of: " + join(axisChoices(dim)) + " (or the key left out: all of them)");
             for (auto const& e : n.sequence("components"))
             {
                 if (!e.yaml().IsScalar() || axisIndex(e.yaml().Scalar()) < 0 ||

@@ -380,6 +380,14 @@ Checkpoint readCheckpoint(std::string const& path, RunRanks const& ranks)
     if (dim < 1 || dim > 3 || n < 1)
         throw std::runtime_error("checkpoint '" + path + "' has " + std::to_string(n) +
                                  " particles in " + std::to_string(dim) + "D");
+    // The count against the file's own rows before anything is allocated: an edited 'particles'
+    // of 3e6 cost 1.4 GB before the shape check refused it, and 2e9 made Kokkos try 15 GiB.
+    auto const gidDims = f.hasDataset("gid") ? f.dims("gid") : std::vector<std::size_t>{};
+    if (gidDims.size() != 1 || gidDims[0] != std::size_t(n))
+        throw std::runtime_error("checkpoint '" + path + "': its attribute 'particles' is " + std::to_string(n) +
+                                 " but its dataset 'gid' has " +
+                                 (gidDims.empty() ? std::string("no rows") : std::to_string(gidDims[0]) + " rows") +
+                                 " (the file is damaged)");
     c.caseFile = f.stringAttribute("case_file");
     c.physics = f.stringAttribute("case_physics");
     c.counters.time = f.doubleAttribute("time");
@@ -410,9 +418,9 @@ Checkpoint readCheckpoint(std::string const& path, RunRanks const& ranks)
     {
         std::string const set = "solver_" + name;
         auto const d = f.hasDataset(set) ? f.dims(set) : std::vector<std::size_t>{};
-        if (d.size() != 2)
+        if (d.size() != 2 || d[0] != std::size_t(n) || d[1] < 1 || d[1] > 9)
             throw std::runtime_error("checkpoint '" + path + "': dataset '" + set +
-                                     "' is missing or not a table");
+                                     "' is missing or not a table of one row of 1 to 9 values per particle");
         SolverState::Field field;
         field.name = name;
         field.components = int(d[1]);
@@ -435,6 +443,12 @@ Checkpoint readCheckpoint(std::string const& path, RunRanks const& ranks)
         if (!bad.empty())
             throw std::runtime_error(bad);
         auto const pairs = pairRows(c.solver.rowLength, rows.count, ranks);
+        auto const maskDims = f.hasDataset("pair_mask") ? f.dims("pair_mask") : std::vector<std::size_t>{};
+        if (maskDims.size() != 1 || maskDims[0] != pairs.rows.total)
+            throw std::runtime_error("checkpoint '" + path + "': its rows hold " + std::to_string(pairs.rows.total) +
+                                     " reference pairs but its dataset 'pair_mask' has " +
+                                     (maskDims.empty() ? std::string("none") : std::to_string(maskDims[0])) +
+                                     " (the file is damaged)");
         std::vector<int> mask(pairs.rows.count);
         readChecked(f, "pair_mask", mask.data(), pairs.rows, {}, unitEnds(pairs.start), ranks);
         c.solver.pairMask.assign(mask.begin(), mask.end());

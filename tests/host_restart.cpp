@@ -508,6 +508,17 @@ void setTime(std::string const& file, double t)
     H5Fclose(f);
 }
 
+void setParticles(std::string const& file, long n)
+{
+    hid_t const f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    hid_t const a = H5Aopen(f, "particles", H5P_DEFAULT);
+    ASSERT_GE(a, 0);
+    H5Awrite(a, H5T_NATIVE_LONG, &n);
+    H5Aclose(a);
+    H5Fclose(f);
+}
+
 std::string readError(std::string const& file)
 {
     try
@@ -541,6 +552,20 @@ TEST(Restart, DamagedOrDoctoredCheckpointsAreRefused)
     fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
     setTime(bad, -1.0);
     EXPECT_NE(readError(bad).find("scalars (time, step, counters) do not match"), std::string::npos);
+    // An edited particle count: refused against the file's rows before anything is allocated
+    // (3e6 cost 1.4 GB before the shape check refused it).
+    long const rowsInFile = long(tlsph::readCheckpoint(good).rows.total);
+    for (long n : {3000000L, 2000000000L, rowsInFile - 1})
+    {
+        std::string const edited = out + "/particles.h5";
+        fs::copy_file(good, edited, fs::copy_options::overwrite_existing);
+        setParticles(edited, n);
+        EXPECT_NE(readError(edited).find("its attribute 'particles' is " + std::to_string(n) +
+                                         " but its dataset 'gid' has " + std::to_string(rowsInFile) +
+                                         " rows (the file is damaged)"),
+                  std::string::npos)
+            << readError(edited);
+    }
     // A checkpoint written with an impossible time (checksums consistent): refused by value.
     auto ck = tlsph::readCheckpoint(good);
     ck.counters.time = -1.0;
