@@ -497,24 +497,15 @@ void flipBit(std::string const& file, std::string const& dataset, std::size_t in
     H5Fclose(f);
 }
 
-void setTime(std::string const& file, double t)
+// Overwrites one scalar attribute of a checkpoint (HDF5 converts from the native type given).
+template <class T>
+void setAttribute(std::string const& file, char const* name, hid_t nativeType, T value)
 {
     hid_t const f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
     ASSERT_GE(f, 0);
-    hid_t const a = H5Aopen(f, "time", H5P_DEFAULT);
+    hid_t const a = H5Aopen(f, name, H5P_DEFAULT);
     ASSERT_GE(a, 0);
-    H5Awrite(a, H5T_NATIVE_DOUBLE, &t);
-    H5Aclose(a);
-    H5Fclose(f);
-}
-
-void setParticles(std::string const& file, long n)
-{
-    hid_t const f = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
-    ASSERT_GE(f, 0);
-    hid_t const a = H5Aopen(f, "particles", H5P_DEFAULT);
-    ASSERT_GE(a, 0);
-    H5Awrite(a, H5T_NATIVE_LONG, &n);
+    H5Awrite(a, nativeType, &value);
     H5Aclose(a);
     H5Fclose(f);
 }
@@ -550,7 +541,7 @@ TEST(Restart, DamagedOrDoctoredCheckpointsAreRefused)
     // A changed scalar: the scalars' checksum.
     std::string const bad = out + "/time.h5";
     fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
-    setTime(bad, -1.0);
+    setAttribute(bad, "time", H5T_NATIVE_DOUBLE, -1.0);
     EXPECT_NE(readError(bad).find("scalars (time, step, counters) do not match"), std::string::npos);
     // An edited particle count: refused against the file's rows before anything is allocated
     // (3e6 cost 1.4 GB before the shape check refused it).
@@ -559,7 +550,7 @@ TEST(Restart, DamagedOrDoctoredCheckpointsAreRefused)
     {
         std::string const edited = out + "/particles.h5";
         fs::copy_file(good, edited, fs::copy_options::overwrite_existing);
-        setParticles(edited, n);
+        setAttribute(edited, "particles", H5T_NATIVE_LONG, n);
         EXPECT_NE(readError(edited).find("its attribute 'particles' is " + std::to_string(n) +
                                          " but its dataset 'gid' has " + std::to_string(rowsInFile) +
                                          " rows (the file is damaged)"),
