@@ -28,6 +28,7 @@
 // then a per-kernel breakdown, the memory per particle, and the bandwidth the step reaches
 // against a STREAM-like triad measured on the same execution space.
 #include "MeshFill.hpp"
+#include "OutputHdf5.hpp"
 #include "RunRanks.hpp"
 
 #include <tlsph/KokkosCompat.hpp>
@@ -509,7 +510,10 @@ int main(int argc, char* argv[])
     // MPI only under a launcher (as the tlsph command); under mpirun -np N: the step on N ranks.
     bool const mpi = tlsph::startedByMpiLauncher();
     if (mpi)
+    {
+        tlsph::startHdf5(); // before MPI_Init (OutputHdf5.hpp)
         MPI_Init(&argc, &argv);
+    }
     int worldSize = 1;
     if (mpi)
         MPI_Comm_size(MPI_COMM_WORLD, &worldSize);

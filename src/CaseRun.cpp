@@ -587,8 +587,8 @@ class RunCheckpoints
         ck.extras = {{"initial_energy", series.initialEnergy()}, {"max_energy_error", series.maxError()}};
         ck.caseFile = caseFile_;
         ck.physics = physics_;
-        last_ = path(solver.stepCount());
-        writeCheckpoint(last_, ck, ranks_);
+        writeCheckpoint(path(solver.stepCount()), ck, ranks_);
+        last_ = path(solver.stepCount()); // a failed write throws before: last_ stays complete
         ranks_.onRootAgreed([&] { pruneCheckpoints(dir_, keep_); });
     }
     bool wrote(long step) const { return last_ == path(step); }
@@ -961,87 +961,102 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 
     RunSummary summary;
     summary.status = "finished";
-    while (solver.time() < c.endTime && solver.stepCount() < c.maxSteps)
+    try
     {
-        if (options.abortAfterSteps >= 0 &&
-            solver.stepCount() - stepStart >= options.abortAfterSteps)
+        while (solver.time() < c.endTime && solver.stepCount() < c.maxSteps)
         {
-            series.flush();
-            summary.status = "aborted";
-            summary.steps = solver.stepCount();
-            summary.outputDirectory = dir;
-            return summary; // a simulated kill: nothing else is written
-        }
-        StepStatus st = solver.step();
-        if (!st.ok())
-        {
-            std::string const bodyName =
-                st.body >= 0 && st.body < int(c.bodies.size()) ? c.bodies[st.body].name : "?";
-            summary.status = "unstable";
-            std::string what;
-            switch (st.code)
+            if (options.abortAfterSteps >= 0 &&
+                solver.stepCount() - stepStart >= options.abortAfterSteps)
             {
-            case StepStatus::NotFinite:
-                what = "NaN or Inf in the state";
-                break;
-            case StepStatus::InvertedParticle:
-                what = fmt::format("inverted particle (det F = {:.4g})", st.value);
-                break;
-            case StepStatus::TimeStepCollapse:
-                what = fmt::format("time step collapsed to {:.4g} s", st.value);
-                break;
-            default:
-                what = st.describe();
+                series.flush();
+                summary.status = "aborted";
+                summary.steps = solver.stepCount();
+                summary.outputDirectory = dir;
+                return summary; // a simulated kill: nothing else is written
             }
-            summary.message = fmt::format(
-                "run went unstable at step {} (t = {:.6g} s): {}, particle {} (global id {}{}) "
-                "of body {} '{}'; the last good output is step {}",
-                st.step, st.time, what, st.particle, st.gid, st.rank >= 0 ? fmt::format(", rank {}", st.rank) : "",
-                st.body, bodyName, frames.lastStep());
-            summary.exitCode = 2;
-            break;
+            StepStatus st = solver.step();
+            if (!st.ok())
+            {
+                std::string const bodyName =
+                    st.body >= 0 && st.body < int(c.bodies.size()) ? c.bodies[st.body].name : "?";
+                summary.status = "unstable";
+                std::string what;
+                switch (st.code)
+                {
+                case StepStatus::NotFinite:
+                    what = "NaN or Inf in the state";
+                    break;
+                case StepStatus::InvertedParticle:
+                    what = fmt::format("inverted particle (det F = {:.4g})", st.value);
+                    break;
+                case StepStatus::TimeStepCollapse:
+                    what = fmt::format("time step collapsed to {:.4g} s", st.value);
+                    break;
+                default:
+                    what = st.describe();
+                }
+                summary.message = fmt::format(
+                    "run went unstable at step {} (t = {:.6g} s): {}, particle {} (global id {}{}) "
+                    "of body {} '{}'; the last good output is step {}",
+                    st.step, st.time, what, st.particle, st.gid, st.rank >= 0 ? fmt::format(", rank {}", st.rank) : "",
+                    st.body, bodyName, frames.lastStep());
+                summary.exitCode = 2;
+                break;
+            }
+            long const step = solver.stepCount();
+            if (c.output.timeseriesInterval <= 0.0 || index(solver.time(), c.output.timeseriesInterval) > lastRow)
+            {
+                lastErr = series.write(solver, probes);
+                lastRow = index(solver.time(), c.output.timeseriesInterval);
+            }
+            if (index(solver.time(), c.output.interval) > lastOutput)
+            {
+                frames.write(solver);
+                lastOutput = index(solver.time(), c.output.interval);
+            }
+            if (c.checkpoint.interval > 0 && step % c.checkpoint.interval == 0)
+                checkpoints.write(solver, frames, series);
+            progress.show(solver, lastErr, false);
+            // mpirun forwards a signal to every rank, not at the same instant: they agree on it.
+            int const sig = ranks.many() ? ranks.max(signals.received()) : signals.received();
+            if (sig != 0)
+            {
+                summary.status = "interrupted";
+                summary.exitCode = 128 + sig;
+                summary.message = fmt::format("interrupted by {} at step {} (t = {:.6g} s)",
+                                              sig == SIGINT ? "SIGINT" : "SIGTERM", step,
+                                              solver.time());
+                break;
+            }
         }
-        long const step = solver.stepCount();
-        if (c.output.timeseriesInterval <= 0.0 || index(solver.time(), c.output.timeseriesInterval) > lastRow)
+        if (summary.status != "unstable")
         {
-            lastErr = series.write(solver, probes);
-            lastRow = index(solver.time(), c.output.timeseriesInterval);
+            if (summary.status == "finished" && solver.time() < c.endTime)
+                summary.status = "max_steps";
+            if (series.lastStep() != solver.stepCount())
+                lastErr = series.write(solver, probes);
+            if (frames.lastStep() != solver.stepCount())
+                frames.write(solver);
+            if (!checkpoints.wrote(solver.stepCount()))
+                checkpoints.write(solver, frames, series);
+            if (summary.status == "interrupted")
+                summary.message += fmt::format("; wrote {}; resume with: tlsph run {} --restart {}", checkpoints.last(),
+                                               c.file, dir);
         }
-        if (index(solver.time(), c.output.interval) > lastOutput)
-        {
-            frames.write(solver);
-            lastOutput = index(solver.time(), c.output.interval);
-        }
-        if (c.checkpoint.interval > 0 && step % c.checkpoint.interval == 0)
-            checkpoints.write(solver, frames, series);
-        progress.show(solver, lastErr, false);
-        // mpirun forwards a signal to every rank, not at the same instant: they agree on it.
-        int const sig = ranks.many() ? ranks.max(signals.received()) : signals.received();
-        if (sig != 0)
-        {
-            summary.status = "interrupted";
-            summary.exitCode = 128 + sig;
-            summary.message = fmt::format("interrupted by {} at step {} (t = {:.6g} s)",
-                                          sig == SIGINT ? "SIGINT" : "SIGTERM", step,
-                                          solver.time());
-            break;
-        }
+        series.flush();
     }
-    if (summary.status != "unstable")
+    catch (IoError const& e)
     {
-        if (summary.status == "finished" && solver.time() < c.endTime)
-            summary.status = "max_steps";
-        if (series.lastStep() != solver.stepCount())
-            lastErr = series.write(solver, probes);
-        if (frames.lastStep() != solver.stepCount())
-            frames.write(solver);
-        if (!checkpoints.wrote(solver.stepCount()))
-            checkpoints.write(solver, frames, series);
-        if (summary.status == "interrupted")
-            summary.message += fmt::format("; wrote {}; resume with: tlsph run {} --restart {}", checkpoints.last(),
-                                           c.file, dir);
+        // A write that failed (a full disk, a file-size limit, a folder made read-only): the run
+        // stops at once. Every file with its final name is whole (each is written under a
+        // temporary name, the time series cut back to its last complete row).
+        summary.status = "write_failed";
+        summary.exitCode = 1;
+        std::string const last = !checkpoints.last().empty() ? checkpoints.last()
+                                 : !restartFile.empty()      ? restartFile
+                                                             : std::string("none");
+        summary.message = fmt::format("{}; the last complete checkpoint is {}", e.what(), last);
     }
-    series.flush();
     progress.show(solver, lastErr, true);
     progress.finish();
     double const elapsed = progress.elapsed();
@@ -1059,14 +1074,23 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     if (!ranks.root())
         return summary;
 
-    writeRunSummary(dir, c, summary, n, restartFile, finalEnergy, solver, ranks.size(), frames.count());
+    try
+    {
+        writeRunSummary(dir, c, summary, n, restartFile, finalEnergy, solver, ranks.size(), frames.count());
+    }
+    catch (IoError const& e)
+    {
+        if (summary.status != "write_failed")
+            throw;
+        summary.message += fmt::format("; no summary.json either: {}", e.what());
+    }
 
     say(log, fmt::format(
         "{}: {} steps ({} this run) to t = {:.6g} s in {} ({:.3g} particle-steps/s), energy error "
         "{:.2e} (max {:.2e})\n",
         summary.status, summary.steps, summary.stepsThisRun, summary.finalTime, human(elapsed),
         summary.particleStepsPerSecond, summary.energyError, summary.maxEnergyError));
-    if (c.output.plot && options.plot && summary.status != "interrupted")
+    if (c.output.plot && options.plot && summary.status != "interrupted" && summary.status != "write_failed")
         say(log, plotTimeSeries(dir) + "\n");
     return summary;
 }

@@ -28,7 +28,7 @@ struct RunOptions
 
 struct RunSummary
 {
-    std::string status;  // finished, max_steps, unstable, interrupted, aborted
+    std::string status;  // finished, max_steps, unstable, interrupted, write_failed, aborted
     std::string message; // one line for unstable and interrupted runs
     int exitCode = 0;    // 0 finished / max_steps, 2 unstable, 128 + signal interrupted
     long particles = 0, steps = 0, stepsThisRun = 0;

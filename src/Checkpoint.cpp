@@ -1,5 +1,6 @@
 #include "Checkpoint.hpp"
 
+#include "AtomicFile.hpp"
 #include "Checksum.hpp"
 #include "OutputHdf5.hpp"
 
@@ -341,9 +342,8 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks cons
         std::error_code ignored;
         fs::remove(tmp, ignored);
     }
-    throw std::runtime_error(error.rfind("could not rename", 0) == 0
-                                 ? error
-                                 : "could not write checkpoint '" + path + "': " + error);
+    throw IoError(error.rfind("could not rename", 0) == 0 ? error
+                                                          : "could not write checkpoint '" + path + "': " + error);
 }
 
 namespace

@@ -2,26 +2,63 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 namespace tlsph
 {
+void startHdf5()
+{
+    static bool const started = []
+    {
+        // A file whose write failed (a full disk) cannot be closed, and HDF5's own clean-up at
+        // exit, or at MPI_Finalize when the library started after MPI_Init, then crashes on it
+        // (exit 139 instead of the error's exit 1). tlsph closes every file it opens itself.
+        H5dont_atexit();
+        H5open();
+        // HDF5 prints its error stack by default; tlsph reports errors itself.
+        H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+        return true;
+    }();
+    (void)started;
+}
+
 namespace
 {
-struct Silence
-{
-    // HDF5 prints its error stack by default; tlsph reports errors itself.
-    Silence() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
-};
-
 void silence()
 {
-    static Silence const s;
+    startHdf5();
 }
 
 [[noreturn]] void fail(std::string const& path, std::string const& what)
 {
     throw std::runtime_error("HDF5 file '" + path + "': " + what);
+}
+
+// The system's reason for the failure just reported by an HDF5 call: the driver's "error message
+// = '...'" on HDF5's error stack (the POSIX driver puts strerror there), else errno's text, else
+// nothing. Read before the next HDF5 call, which clears the stack.
+std::string systemReason(int err)
+{
+    std::string found;
+    auto const walk = [](unsigned, H5E_error2_t const* e, void* data) -> herr_t
+    {
+        auto& out = *static_cast<std::string*>(data);
+        std::string const desc = e->desc ? e->desc : "";
+        std::string const key = "error message = '";
+        auto const at = desc.find(key);
+        if (out.empty() && at != std::string::npos)
+        {
+            auto const end = desc.find('\'', at + key.size());
+            out = desc.substr(at + key.size(), end == std::string::npos ? std::string::npos : end - at - key.size());
+        }
+        return 0;
+    };
+    H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, walk, &found);
+    if (found.empty() && err != 0)
+        found = std::strerror(err);
+    return found.empty() ? "" : " (" + found + ")";
 }
 
 template <class T>
@@ -149,6 +186,7 @@ void writeData(hid_t file, FileComm comm, std::string const& path, std::string c
     hid_t const set =
         H5Dcreate2(file, name.c_str(), fileType<T>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     herr_t status = set < 0 ? -1 : 0;
+    std::string reason = set < 0 ? systemReason(0) : "";
     if (set >= 0)
     {
         if (product(dims) > 0) // the same on every rank: an empty dataset is not transferred
@@ -156,13 +194,22 @@ void writeData(hid_t file, FileComm comm, std::string const& path, std::string c
             Selection const sel(space, rows, dims);
             Transfer const xfer(comm != oneProcess);
             T const dummy{};
-            status = agreed(H5Dwrite(set, memType<T>(), sel.memory, sel.file, xfer.id, data ? data : &dummy), comm);
+            errno = 0;
+            status = H5Dwrite(set, memType<T>(), sel.memory, sel.file, xfer.id, data ? data : &dummy);
+            if (status < 0)
+                reason = systemReason(errno);
         }
-        H5Dclose(set);
+        errno = 0;
+        if (H5Dclose(set) < 0 && status >= 0) // the data may sit in HDF5's buffer until here
+        {
+            reason = systemReason(errno);
+            status = -1;
+        }
     }
+    status = agreed(status, comm);
     H5Sclose(space);
     if (status < 0)
-        fail(path, "could not write dataset '" + name + "'");
+        fail(path, "could not write dataset '" + name + "'" + reason);
 }
 
 template <class T>
@@ -255,9 +302,10 @@ Hdf5File Hdf5File::create(std::string const& path, FileComm comm)
 {
     silence();
     Access const access(comm);
+    errno = 0;
     hid_t const id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id);
     if (id < 0)
-        fail(path, "could not create the file");
+        fail(path, "could not create the file" + systemReason(errno));
     Hdf5File f(id, path);
     f.rank_ = access.rank;
     f.comm_ = access.parallel() ? comm : oneProcess;
@@ -293,11 +341,16 @@ void Hdf5File::close()
 {
     if (id_ < 0)
         return;
+    errno = 0;
     herr_t const f = H5Fflush(hid_t(id_), H5F_SCOPE_LOCAL);
-    herr_t const c = H5Fclose(hid_t(id_));
+    std::string reason = f < 0 ? systemReason(errno) : "";
+    errno = 0;
+    herr_t const c = H5Fclose(hid_t(id_)); // a failed close leaves HDF5's file open: see startHdf5
+    if (c < 0 && reason.empty())
+        reason = systemReason(errno);
     id_ = -1;
     if (f < 0 || c < 0)
-        fail(path_, "could not flush and close the file");
+        fail(path_, "could not flush and close the file" + reason);
 }
 
 namespace

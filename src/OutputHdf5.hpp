@@ -24,6 +24,10 @@ using FileComm = int;
 inline FileComm const oneProcess = 0;
 #endif
 
+// Starts HDF5 once, without its clean-up at exit or at MPI_Finalize (which crashes on a file whose
+// write failed). Called by every Hdf5File; a program that calls MPI_Init calls it before.
+void startHdf5();
+
 // The rows [first, first + count) of a dataset of `total` rows: one process's share.
 struct Rows
 {

@@ -6,6 +6,7 @@
 // files are those of a one-rank run, rows in global-id order, so that ParaView and a restart on
 // any number of ranks read them the same. Probe values and the stop signal are reduced over the
 // ranks. One rank (no MPI, or mpirun -np 1): the block is every row.
+#include "AtomicFile.hpp"
 #include "OutputFields.hpp"
 #include "OutputHdf5.hpp"
 
@@ -63,16 +64,23 @@ class RunRanks
     // The same, first by `order` (ties: the lower rank); a rank without an error passes "".
     std::string firstError(std::string const& mine, long order) const;
 
-    // Runs f on rank 0 only (the small files); what it throws is thrown on every rank, as a
-    // std::runtime_error with its message, so that no rank waits in a collective call for rank 0.
+    // Runs f on rank 0 only (the small files); what it throws is thrown on every rank, as an
+    // IoError (a failed write) or a std::runtime_error with its message, so that no rank waits in
+    // a collective call for rank 0.
     template <class F>
     void onRootAgreed(F&& f) const
     {
         std::string error;
+        int io = 0;
         if (root())
             try
             {
                 f();
+            }
+            catch (IoError const& e)
+            {
+                error = e.what();
+                io = 1;
             }
             catch (std::exception const& e)
             {
@@ -80,7 +88,11 @@ class RunRanks
             }
         error = firstError(error);
         if (!error.empty())
+        {
+            if (max(io))
+                throw IoError(error);
             throw std::runtime_error(error);
+        }
     }
 
     // This rank's rows of a file of `total` rows: whole units of fileUnitRows, dealt out in rank

@@ -667,6 +667,63 @@ TEST(Restart, AFailedWriteStopsTheRunAndLeavesOnlyCompleteFiles)
     EXPECT_EQ(csv.back(), '\n') << "the time series ends mid-row";
 }
 
+// 5,000 particles in 2D: a frame of positions is 184 kB, a checkpoint about 2.5 MB.
+std::string plateWithBigCheckpoints()
+{
+    return "problem: dynamics\n"
+           "dimension: 2\n"
+           "bodies:\n"
+           "  - {name: plate, shape: box, min: [0, 0], max: [0.02, 0.01], spacing: 0.0002, material: steel_elastic}\n"
+           "boundary_conditions:\n"
+           "  - {name: piston, type: velocity, region: {min: [0, 0], max: [0.0002, 0.01]}, velocity: [10.0, 0]}\n"
+           "time: {end_time: 1.0e-6}\n"
+           "output: {interval: 1.0e-6, fields: []}\n"
+           "checkpoint: {interval: 20, keep: 5}\n";
+}
+
+// What a run that could not write its checkpoint leaves: exit 1 (HDF5's clean-up at exit used to
+// crash on the broken file: exit 139, no summary), the system's reason, a summary that says so,
+// complete files only.
+void expectACleanWriteFailure(int rc, std::string const& err, std::string const& out, std::string const& reason)
+{
+    EXPECT_EQ(rc, 1) << err;
+    EXPECT_NE(err.find("could not write checkpoint '" + out + "/checkpoint_000000020.h5'"), std::string::npos) << err;
+    EXPECT_NE(err.find("(" + reason + ")"), std::string::npos) << err;
+    EXPECT_NE(err.find("the last complete checkpoint is none"), std::string::npos) << err;
+    std::string const summary = slurp(out + "/summary.json");
+    EXPECT_NE(summary.find("\"status\": \"write_failed\""), std::string::npos) << summary;
+    for (auto const& n : namesIn(out))
+    {
+        EXPECT_EQ(n.find(".tmp"), std::string::npos) << n << " left behind";
+        EXPECT_NE(n.rfind("checkpoint_", 0), 0u) << n;
+    }
+    EXPECT_NO_THROW(tlsph::Hdf5File::openReadOnly(out + "/particles_000000000.h5").dims("x"));
+}
+
+TEST(Restart, ACheckpointOverTheFileSizeLimitEndsWithExitOneTheReasonAndASummary)
+{
+    auto const file = writeCase("plate_fsize", plateWithBigCheckpoints());
+    auto const out = scratch("plate_fsize");
+    std::string err;
+    int const rc = command("run " + file + " --no-plot --threads 1 --output " + out, err, "ulimit -f 1000; ");
+    expectACleanWriteFailure(rc, err, out, "File too large");
+}
+
+TEST(Restart, ACheckpointOnAFullDiskEndsWithExitOneTheReasonAndASummary)
+{
+    // A 1 MiB tmpfs, where this test may mount one (root in a mount namespace of its own).
+    auto const disk = scratch("full_tmpfs");
+    fs::create_directories(disk);
+    if (std::system(("mount -t tmpfs -o size=1m tmpfs " + disk + " 2> /dev/null").c_str()) != 0)
+        GTEST_SKIP() << "cannot mount a tmpfs here (not root): the full-disk case is covered by the file-size limit";
+    auto const file = writeCase("plate_full", plateWithBigCheckpoints());
+    std::string const out = disk + "/out";
+    std::string err;
+    int const rc = command("run " + file + " --no-plot --threads 1 --output " + out, err);
+    expectACleanWriteFailure(rc, err, out, "No space left on device");
+    EXPECT_EQ(std::system(("umount " + disk).c_str()), 0);
+}
+
 TEST(Restart, AZeroTimeStepAtTheStartIsAnErrorBeforeAnyOutput)
 {
     // Issue 13: a density of 1e-300 passed `check` with a time step of 0 s, and `run` never

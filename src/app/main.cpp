@@ -9,6 +9,7 @@
 #include "../CaseRun.hpp"
 #include "../GradientStudy.hpp"
 #include "../MemoryLimit.hpp"
+#include "../OutputHdf5.hpp"
 #include "../RunRanks.hpp"
 
 #include <tlsph/BuildInfo.hpp>
@@ -68,6 +69,7 @@ struct MpiSession
 #ifdef TLSPH_HAVE_MPI
         if (!tlsph::startedByMpiLauncher())
             return;
+        tlsph::startHdf5(); // before MPI_Init (OutputHdf5.hpp)
         MPI_Init(&argc, &argv);
         MPI_Comm_rank(MPI_COMM_WORLD, &rank);
         MPI_Comm_size(MPI_COMM_WORLD, &size);

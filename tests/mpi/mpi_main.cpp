@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 #include <mpi.h>
 
+#include "OutputHdf5.hpp"
+
 int main(int argc, char** argv)
 {
+    tlsph::startHdf5(); // before MPI_Init (OutputHdf5.hpp)
     MPI_Init(&argc, &argv);
     Kokkos::initialize(argc, argv);
     ::testing::InitGoogleTest(&argc, argv);
