@@ -44,27 +44,6 @@ namespace tlsph
 {
 namespace fs = std::filesystem;
 
-bool writtenByTlsph(std::string const& name)
-{
-    auto numbered = [&](std::string const& prefix, std::string const& suffix)
-    {
-        if (name.size() <= prefix.size() + suffix.size() || name.rfind(prefix, 0) != 0 ||
-            name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
-            return false;
-        auto const digits = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
-        return std::all_of(digits.begin(), digits.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
-    };
-    for (char const* suffix : {".h5", ".h5.tmp"})
-        if (numbered("checkpoint_", suffix) || numbered("particles_", suffix))
-            return true;
-    for (char const* f : {"particles.xdmf", "particles.xdmf.tmp", "timeseries.csv", "summary.json",
-                          "summary.json.tmp", "probes.json", "probes.json.tmp", "plot.log",
-                          "energy.png", "momentum.png", "probes.png", "pairs.csv", "gradients.csv"})
-        if (name == f)
-            return true;
-    return false;
-}
-
 void checkOutputDirectory(std::string const& dir, bool overwrite)
 {
     fs::path const p(dir);
@@ -77,26 +56,13 @@ void checkOutputDirectory(std::string const& dir, bool overwrite)
                                  "' exists and is not empty; choose another or pass --overwrite");
 }
 
-std::vector<std::string> prepareOutputDirectory(std::string const& dir, bool overwrite)
+std::vector<std::string> prepareOutputDirectory(OutputManifest& manifest, bool overwrite)
 {
-    checkOutputDirectory(dir, overwrite);
-    fs::path const p(dir);
+    checkOutputDirectory(manifest.folder(), overwrite);
     std::vector<std::string> kept;
-    if (fs::exists(p))
-    {
-        std::vector<fs::path> remove;
-        for (auto const& e : fs::directory_iterator(p))
-        {
-            if (e.is_regular_file() && writtenByTlsph(e.path().filename().string()))
-                remove.push_back(e.path());
-            else
-                kept.push_back(e.path().filename().string());
-        }
-        for (auto const& f : remove)
-            fs::remove(f);
-        std::sort(kept.begin(), kept.end());
-    }
-    fs::create_directories(p);
+    if (fs::exists(manifest.folder()))
+        kept = manifest.removeAll();
+    fs::create_directories(manifest.folder());
     return kept;
 }
 
@@ -277,21 +243,40 @@ bool pythonHas(char const* modules)
     return runProgram({"/usr/bin/python3", "-I", "-c", std::string("import ") + modules}, "") == 0;
 }
 
-std::string plotTimeSeries(std::string const& dir)
+// Lists in the manifest those of a plot script's `outputs` that it wrote (made or changed since
+// `before`): a user's file of the same name that the script left alone stays the user's.
+void listPlotOutputs(OutputManifest& manifest, std::vector<std::string> const& outputs,
+                     fs::file_time_type before)
 {
+    std::error_code ec;
+    for (auto const& n : outputs)
+    {
+        auto const t = fs::last_write_time(manifest.path(n), ec);
+        if (!ec && t >= before)
+            manifest.add(n);
+    }
+}
+
+std::string plotTimeSeries(OutputManifest& manifest)
+{
+    std::string const& dir = manifest.folder();
     std::string const script = findScript("plot_timeseries.py");
     if (script.empty())
         return "plots skipped: scripts/plot_timeseries.py not found (set TLSPH_PLOT_SCRIPT)";
     if (!pythonHas("matplotlib"))
         return "plots skipped: /usr/bin/python3 with matplotlib is not available";
-    if (runProgram({"/usr/bin/python3", "-I", script, dir}, dir + "/plot.log") != 0)
+    auto const before = fs::file_time_type::clock::now() - std::chrono::seconds(2);
+    int const rc = runProgram({"/usr/bin/python3", "-I", script, dir}, dir + "/plot.log");
+    listPlotOutputs(manifest, {"plot.log", "energy.png", "momentum.png", "probes.png"}, before);
+    if (rc != 0)
         return "plots failed: see " + dir + "/plot.log";
     return "plots: " + dir + "/*.png";
 }
 
 // particles.png of `tlsph check --write-particles`: scripts/plot_particles.py.
-std::string plotParticles(std::string const& dir, DynamicsCase const& c)
+std::string plotParticles(OutputManifest& manifest, DynamicsCase const& c)
 {
+    std::string const& dir = manifest.folder();
     std::string const script = findScript("plot_particles.py");
     if (script.empty())
         return "picture skipped: scripts/plot_particles.py not found";
@@ -300,23 +285,30 @@ std::string plotParticles(std::string const& dir, DynamicsCase const& c)
     std::vector<std::string> argv = {"/usr/bin/python3", "-I", script, dir};
     for (auto const& b : c.bodies)
         argv.push_back(b.name);
-    if (runProgram(argv, dir + "/plot.log") != 0)
+    auto const before = fs::file_time_type::clock::now() - std::chrono::seconds(2);
+    int const rc = runProgram(argv, dir + "/plot.log");
+    listPlotOutputs(manifest, {"plot.log", "particles.png"}, before);
+    if (rc != 0)
         return "picture failed: see " + dir + "/plot.log";
     return "picture: " + dir + "/particles.png";
 }
 
-void pruneCheckpoints(std::string const& dir, int keep)
+// The checkpoints the manifest lists, oldest first.
+std::vector<std::string> listedCheckpoints(OutputManifest const& manifest)
 {
     std::vector<std::string> files;
-    for (auto const& e : fs::directory_iterator(dir))
-    {
-        std::string const n = e.path().filename().string();
-        if (n.rfind("checkpoint_", 0) == 0 && n.size() > 3 && n.substr(n.size() - 3) == ".h5")
-            files.push_back(e.path().string());
-    }
-    std::sort(files.begin(), files.end());
+    for (auto const& n : manifest.names())
+        if (stepInName(n, "checkpoint_", ".h5") >= 0)
+            files.push_back(n);
+    std::sort(files.begin(), files.end()); // zero-padded steps
+    return files;
+}
+
+void pruneCheckpoints(OutputManifest& manifest, int keep)
+{
+    auto const files = listedCheckpoints(manifest);
     for (std::size_t k = 0; k + std::size_t(keep) < files.size(); ++k)
-        fs::remove(files[k]);
+        manifest.remove(files[k]);
 }
 
 double pWaveSpeed(BodyModel const& b)
@@ -486,12 +478,14 @@ void say(std::ostream& log, std::string const& line)
 class RunTimeSeries
 {
   public:
-    RunTimeSeries(RunRanks const& ranks, std::string const& path, std::string const& header, bool resume,
+    RunTimeSeries(RunRanks const& ranks, OutputManifest& manifest, std::string const& header, bool resume,
                   long step, double initialEnergy, double maxError)
         : ranks_(ranks), initialEnergy_(initialEnergy), maxError_(maxError), lastStep_(step)
     {
         ranks.onRootAgreed([&] {
+            std::string const path = manifest.path(timeseriesFile);
             file_.emplace(resume ? TimeSeriesFile::resume(path, header, step) : TimeSeriesFile::create(path, header));
+            manifest.add(timeseriesFile);
         });
     }
     // The row of the solver's step; returns its energy error.
@@ -536,9 +530,9 @@ class RunTimeSeries
 class RunFrames
 {
   public:
-    RunFrames(RunRanks const& ranks, std::string const& dir, std::vector<std::string> const& fields, bool adopt,
+    RunFrames(RunRanks const& ranks, OutputManifest& manifest, std::vector<std::string> const& fields, bool adopt,
               long step, std::size_t particles)
-        : ranks_(ranks), out_(dir, fields), rows_(ranks.block(particles)), particles_(particles)
+        : ranks_(ranks), out_(manifest, fields), rows_(ranks.block(particles)), particles_(particles)
     {
         if (ranks.root() && adopt)
             out_.adoptExisting(step);
@@ -572,8 +566,9 @@ class RunFrames
 class RunCheckpoints
 {
   public:
-    RunCheckpoints(RunRanks const& ranks, std::string dir, int keep, std::string caseFile, std::string physics)
-        : ranks_(ranks), dir_(std::move(dir)), keep_(keep), caseFile_(std::move(caseFile)), physics_(std::move(physics))
+    RunCheckpoints(RunRanks const& ranks, OutputManifest& manifest, int keep, std::string caseFile,
+                   std::string physics)
+        : ranks_(ranks), manifest_(manifest), keep_(keep), caseFile_(std::move(caseFile)), physics_(std::move(physics))
     {
     }
     void write(CaseSolver const& solver, RunFrames const& frames, RunTimeSeries& series)
@@ -589,15 +584,18 @@ class RunCheckpoints
         ck.physics = physics_;
         writeCheckpoint(path(solver.stepCount()), ck, ranks_);
         last_ = path(solver.stepCount()); // a failed write throws before: last_ stays complete
-        ranks_.onRootAgreed([&] { pruneCheckpoints(dir_, keep_); });
+        ranks_.onRootAgreed([&] {
+            manifest_.add(checkpointName(solver.stepCount()));
+            pruneCheckpoints(manifest_, keep_);
+        });
     }
     bool wrote(long step) const { return last_ == path(step); }
     std::string const& last() const { return last_; }
 
   private:
-    std::string path(long step) const { return (fs::path(dir_) / checkpointName(step)).string(); }
+    std::string path(long step) const { return manifest_.path(checkpointName(step)); }
     RunRanks const& ranks_;
-    std::string dir_;
+    OutputManifest& manifest_;
     int keep_;
     std::string caseFile_, physics_;
     std::string last_;
@@ -863,33 +861,29 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
 
     // Rank 0 makes, prepares and keeps the folder (the other ranks' guards hold no folder).
     NewFolderGuard folderGuard(ranks.root() ? dir : std::string());
+    OutputManifest manifest(dir); // rank 0's is the one kept
     ranks.onRootAgreed([&] {
         if (continueInPlace)
         {
             // Checkpoints after the restart step belong to the abandoned continuation: the rerun
             // writes them again (and the rotation must not keep them instead of the new ones).
-            for (auto const& e : fs::directory_iterator(dir))
-            {
-                std::string const name = e.path().filename().string();
-                if (name.rfind("checkpoint_", 0) == 0 && writtenByTlsph(name) &&
-                    name > checkpointName(solver.stepCount()))
+            for (auto const& name : listedCheckpoints(manifest))
+                if (stepInName(name, "checkpoint_", ".h5") > solver.stepCount())
                 {
-                    fs::remove(e.path());
-                    say(log, "restart: removed " + e.path().string() + " (after the restart step)\n");
+                    manifest.remove(name);
+                    say(log, "restart: removed " + manifest.path(name) + " (after the restart step)\n");
                 }
-            }
         }
         else
-            for (auto const& f : prepareOutputDirectory(dir, options.overwrite))
+            for (auto const& f : prepareOutputDirectory(manifest, options.overwrite))
                 say(log, fmt::format("note: '{}' in the output folder was not written by tlsph and "
                                      "stays\n",
                                      f));
     });
 
-    RunFrames frames(ranks, dir, c.output.fields, continueInPlace, solver.stepCount(), std::size_t(n));
-    RunTimeSeries series(ranks, (fs::path(dir) / timeseriesFile).string(), csvHeader(c), continueInPlace,
-                         solver.stepCount(), e0, maxError);
-    RunCheckpoints checkpoints(ranks, dir, c.checkpoint.keep, fs::absolute(c.file).string(), physics);
+    RunFrames frames(ranks, manifest, c.output.fields, continueInPlace, solver.stepCount(), std::size_t(n));
+    RunTimeSeries series(ranks, manifest, csvHeader(c), continueInPlace, solver.stepCount(), e0, maxError);
+    RunCheckpoints checkpoints(ranks, manifest, c.checkpoint.keep, fs::absolute(c.file).string(), physics);
 
     // Probe metadata for the plots.
     ranks.onRootAgreed([&] {
@@ -918,7 +912,8 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
             }
             pj.push_back(j);
         }
-        writeFileAtomically((fs::path(dir) / "probes.json").string(), pj.dump(2) + "\n");
+        writeFileAtomically(manifest.path("probes.json"), pj.dump(2) + "\n");
+        manifest.add("probes.json");
     });
 
     // The interval an instant falls in, as a double: t / interval above 2^63 (an interval of
@@ -1077,6 +1072,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     try
     {
         writeRunSummary(dir, c, summary, n, restartFile, finalEnergy, solver, ranks.size(), frames.count());
+        manifest.add("summary.json");
     }
     catch (IoError const& e)
     {
@@ -1091,7 +1087,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         summary.status, summary.steps, summary.stepsThisRun, summary.finalTime, human(elapsed),
         summary.particleStepsPerSecond, summary.energyError, summary.maxEnergyError));
     if (c.output.plot && options.plot && summary.status != "interrupted" && summary.status != "write_failed")
-        say(log, plotTimeSeries(dir) + "\n");
+        say(log, plotTimeSeries(manifest) + "\n");
     return summary;
 }
 
@@ -1131,12 +1127,12 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
     std::string written;
     if (!writeParticles.empty())
     {
-        checkOutputDirectory(writeParticles, false);
-        prepareOutputDirectory(writeParticles, false);
-        ParticleOutput frame(writeParticles, c.output.fields);
+        OutputManifest manifest(writeParticles);
+        prepareOutputDirectory(manifest, false);
+        ParticleOutput frame(manifest, c.output.fields);
         frame.write(hostCopyInGidOrder(std::as_const(solver).particles()), 0, 0.0);
         written = fmt::format("  initial particles: {}/particles_000000000.h5 and particles.xdmf; {}\n",
-                              writeParticles, plotParticles(writeParticles, c));
+                              writeParticles, plotParticles(manifest, c));
     }
     auto const hostList = hostCopy(solver.referenceList());
     auto const rows = hostList.rows();

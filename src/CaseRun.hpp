@@ -1,6 +1,7 @@
 #pragma once
 // Running and checking a `problem: dynamics` case: the solver loop with probes, time series,
 // particle output, checkpoints, a progress line, summary.json and plots.
+#include "OutputManifest.hpp"
 #include "CaseReader.hpp"
 
 #include <iosfwd>
@@ -50,10 +51,8 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory = 0.0,
 
 // Refuses an output folder that exists and is not empty unless `overwrite` (nothing is created).
 void checkOutputDirectory(std::string const& dir, bool overwrite);
-// Creates the output folder; with `overwrite`, first removes the files an earlier tlsph run wrote
-// there (checkpoints, frames, index, time series, summary, plots). Other files stay: their names
-// are returned, so that the user can be told.
-std::vector<std::string> prepareOutputDirectory(std::string const& dir, bool overwrite);
-// Whether a file name is one tlsph writes into an output folder.
-bool writtenByTlsph(std::string const& name);
+// Creates the manifest's output folder; with `overwrite`, first removes the files the folder's
+// manifest lists (an earlier run's checkpoints, frames, index, time series, summary, plots). Other
+// files stay: their names are returned, so that the user can be told.
+std::vector<std::string> prepareOutputDirectory(OutputManifest& manifest, bool overwrite);
 } // namespace tlsph

@@ -3,6 +3,7 @@
 #include "AtomicFile.hpp"
 #include "Checksum.hpp"
 #include "OutputHdf5.hpp"
+#include "OutputManifest.hpp"
 
 #include <fmt/format.h>
 
@@ -475,12 +476,11 @@ std::string latestCheckpoint(std::string const& dir, std::vector<std::string>* s
         return "";
     for (auto const& e : fs::directory_iterator(dir))
     {
+        // Only names tlsph alone writes: a user's checkpoint_final.h5 is not taken for the newest.
         std::string const name = e.path().filename().string();
-        if (name.rfind("checkpoint_", 0) != 0)
-            continue;
-        if (name.size() > 3 && name.substr(name.size() - 3) == ".h5")
+        if (stepInName(name, "checkpoint_", ".h5") >= 0)
             files.push_back(e.path().string());
-        else if (skipped)
+        else if (skipped && stepInName(name, "checkpoint_", ".h5.tmp") >= 0)
             skipped->push_back(e.path().string() + " (an interrupted write)");
     }
     std::sort(files.begin(), files.end()); // zero-padded step numbers

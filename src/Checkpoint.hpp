@@ -40,8 +40,9 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks cons
 // step and time step); throws std::runtime_error naming the file and what is wrong. On many
 // ranks (collective): each rank its block (RunRanks::block), the same verdict on every rank.
 Checkpoint readCheckpoint(std::string const& path, RunRanks const& ranks = RunRanks(true));
-// The newest complete checkpoint_*.h5 in `dir` that reads back ("" if none); ".tmp" files
-// (a write that was interrupted) and damaged files are skipped, and listed in `skipped`.
+// The newest complete checkpoint_<step>.h5 in `dir` that reads back ("" if none), among the
+// names only tlsph writes (OutputManifest.hpp: stepInName); tlsph's ".tmp" files (a write that
+// was interrupted) and damaged files are skipped, and listed in `skipped`.
 std::string latestCheckpoint(std::string const& dir, std::vector<std::string>* skipped = nullptr,
                              RunRanks const& ranks = RunRanks(true));
 std::string checkpointName(long step);

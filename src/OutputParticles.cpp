@@ -115,8 +115,8 @@ void writeField(Hdf5File& f, HostParticles const& p, Rows rows, std::string cons
 }
 } // namespace
 
-ParticleOutput::ParticleOutput(std::string directory, std::vector<std::string> fields)
-    : dir_(std::move(directory)), fields_(std::move(fields))
+ParticleOutput::ParticleOutput(OutputManifest& manifest, std::vector<std::string> fields)
+    : manifest_(manifest), dir_(manifest.folder()), fields_(std::move(fields))
 {
 }
 
@@ -165,8 +165,10 @@ void ParticleOutput::write(HostParticles const& block, Rows rows, long step, dou
         try
         {
             commitFile(path + ".tmp", path);
+            manifest_.add(name);
             frames_.push_back({step, time, name});
             writeIndex();
+            manifest_.add("particles.xdmf");
         }
         catch (std::exception const& e)
         {
@@ -180,17 +182,17 @@ void ParticleOutput::write(HostParticles const& block, Rows rows, long step, dou
 void ParticleOutput::adoptExisting(long step)
 {
     frames_.clear();
-    std::vector<std::string> names;
+    std::error_code ignored;
     for (auto const& e : fs::directory_iterator(dir_))
     {
         std::string const n = e.path().filename().string();
-        if (n.rfind("particles_", 0) != 0)
-            continue;
-        if (n.size() > 3 && n.substr(n.size() - 3) == ".h5")
-            names.push_back(n);
-        else if (n.size() > 7 && n.substr(n.size() - 7) == ".h5.tmp")
-            fs::remove(e.path()); // a write that was interrupted
+        if (stepInName(n, "particles_", ".h5.tmp") >= 0)
+            fs::remove(e.path(), ignored); // a write of tlsph's that was interrupted
     }
+    std::vector<std::string> names;
+    for (auto const& n : manifest_.names())
+        if (stepInName(n, "particles_", ".h5") >= 0)
+            names.push_back(n);
     std::sort(names.begin(), names.end());
     for (auto const& n : names)
     {
@@ -211,8 +213,7 @@ void ParticleOutput::adoptExisting(long step)
         if (s >= 0 && s <= step)
             frames_.push_back({s, t, n});
         else
-            fs::remove(
-                path); // written after the checkpoint (or damaged): the rerun writes it again
+            manifest_.remove(n); // written after the checkpoint (or damaged): the rerun writes it again
     }
     writeIndex();
 }

@@ -10,6 +10,7 @@
 #include "CaseReader.hpp"
 #include "Checkpoint.hpp"
 #include "OutputHdf5.hpp"
+#include "OutputManifest.hpp"
 
 #include "HostRunHelpers.hpp"
 #include "ReducedCases.hpp"
@@ -27,6 +28,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -599,9 +601,74 @@ TEST(Restart, OverwriteRemovesAnEarlierRunsFilesAndKeepsTheUsers)
             EXPECT_LE(std::stol(n.substr(n.find('_') + 1)), sShort.steps) << n << " is stale";
         }
     EXPECT_EQ(tlsph::latestCheckpoint(out), out + "/" + tlsph::checkpointName(sShort.steps));
-    EXPECT_TRUE(tlsph::writtenByTlsph("checkpoint_000000050.h5"));
-    EXPECT_FALSE(tlsph::writtenByTlsph("checkpoint_final.h5"));
-    EXPECT_FALSE(tlsph::writtenByTlsph("notes.txt"));
+}
+
+TEST(Restart, UsersFilesOfSimilarNamesSurviveRestartsInPlaceAndOverwrites)
+{
+    // Issue 36: a restart in place deleted particles_my_notes.h5 and particles_draft.h5.tmp
+    // (tlsph's patterns, not its files) and listed particles_reference_for_paper.h5 in the index;
+    // a checkpoint_final.h5 sorted after tlsph's and was taken for the newest checkpoint.
+    auto const file = writeCase("bar_users_files", barCase(3.0e-6, 50));
+    auto const out = scratch("users_files");
+    auto const full = run(file, out);
+    ASSERT_EQ(full.status, "finished");
+    std::string const middle = out + "/" + tlsph::checkpointName(50), last = out + "/" + tlsph::checkpointName(full.steps);
+    ASSERT_TRUE(fs::exists(middle));
+    // The user's files: two copies of real tlsph files (a frame and the newest checkpoint) under
+    // their own names, and files named like tlsph's temporary and frame files.
+    fs::copy_file(out + "/particles_000000000.h5", out + "/particles_reference_for_paper.h5");
+    fs::copy_file(last, out + "/checkpoint_final.h5");
+    std::map<std::string, std::string> const mine = {{"particles_my_notes.h5", "notes\n"},
+                                                     {"particles_draft.h5.tmp", "draft\n"},
+                                                     {"checkpoint_000000050.h5.bak", "backup\n"},
+                                                     {"particles_1.h5", "short\n"},
+                                                     {"notes.txt", "mine\n"}};
+    for (auto const& [n, text] : mine)
+        std::ofstream(out + "/" + n) << text;
+    std::string const reference = slurp(out + "/particles_reference_for_paper.h5"), final = slurp(last);
+    auto const expectTheUsersFiles = [&](std::string const& when)
+    {
+        for (auto const& [n, text] : mine)
+            EXPECT_EQ(slurp(out + "/" + n), text) << n << " after " << when;
+        EXPECT_EQ(slurp(out + "/particles_reference_for_paper.h5"), reference) << when;
+        EXPECT_EQ(slurp(out + "/checkpoint_final.h5"), final) << when;
+        std::string const index = slurp(out + "/particles.xdmf");
+        EXPECT_EQ(index.find("reference_for_paper"), std::string::npos) << when;
+        EXPECT_EQ(index.find("my_notes"), std::string::npos) << when;
+    };
+    // --restart DIR takes tlsph's newest checkpoint, not the user's copy that sorts after it.
+    EXPECT_EQ(tlsph::latestCheckpoint(out), last);
+
+    // A restart in place from the middle: tlsph's later frames and checkpoints are rewritten.
+    auto const resumed = run(file, out, middle);
+    ASSERT_EQ(resumed.status, "finished");
+    EXPECT_EQ(resumed.steps, full.steps);
+    expectTheUsersFiles("a restart in place");
+    // The manifest lists tlsph's files and nothing of the user's.
+    tlsph::OutputManifest const listed(out);
+    for (auto const& [n, text] : mine)
+        EXPECT_FALSE(listed.lists(n)) << n;
+    EXPECT_TRUE(listed.lists("particles_000000000.h5"));
+    EXPECT_TRUE(listed.lists(tlsph::checkpointName(full.steps)));
+    EXPECT_TRUE(listed.lists("summary.json"));
+
+    // --overwrite removes exactly what the manifest lists.
+    auto const again = run(writeCase("bar_users_files_short", barCase(1.0e-6, 50)), out, "", -1, true);
+    ASSERT_EQ(again.status, "finished");
+    expectTheUsersFiles("--overwrite");
+    EXPECT_FALSE(fs::exists(last)) << "the earlier run's newest checkpoint is stale";
+    EXPECT_EQ(tlsph::latestCheckpoint(out), out + "/" + tlsph::checkpointName(again.steps));
+}
+
+TEST(Restart, OnlyNamesTlsphAloneWritesCarryAStep)
+{
+    EXPECT_EQ(tlsph::stepInName("checkpoint_000000050.h5", "checkpoint_", ".h5"), 50);
+    EXPECT_EQ(tlsph::stepInName("particles_1234567890.h5", "particles_", ".h5"), 1234567890);
+    EXPECT_EQ(tlsph::stepInName("checkpoint_final.h5", "checkpoint_", ".h5"), -1);
+    EXPECT_EQ(tlsph::stepInName("checkpoint_50.h5", "checkpoint_", ".h5"), -1);
+    EXPECT_EQ(tlsph::stepInName("checkpoint_0000000050.h5", "checkpoint_", ".h5"), -1); // 10 digits, < 1e9
+    EXPECT_EQ(tlsph::stepInName("checkpoint_00000005a.h5", "checkpoint_", ".h5"), -1);
+    EXPECT_EQ(tlsph::stepInName("checkpoint_000000050.h5.bak", "checkpoint_", ".h5"), -1);
 }
 
 int command(std::string const& args, std::string& err, std::string const& prefix = "")

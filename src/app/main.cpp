@@ -150,9 +150,12 @@ int runCase(MpiSession const& mpi, std::string const& caseFile, tlsph::RunOption
             return 0;
         }
         std::string const output = options.output.empty() ? "output" : options.output;
-        tlsph::prepareOutputDirectory(output, options.overwrite);
+        tlsph::OutputManifest manifest(output);
+        tlsph::prepareOutputDirectory(manifest, options.overwrite);
         std::cout << tlsph::formatGradientStudy(result);
         tlsph::writeGradientStudy(result, output);
+        manifest.add("pairs.csv");
+        manifest.add("gradients.csv");
         std::cout << "\nwrote " << output << "/pairs.csv and " << output << "/gradients.csv\n";
         return 0;
     }
