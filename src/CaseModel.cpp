@@ -824,6 +824,9 @@ double latticeNeighbours(int dim, double hFactor)
 // build and HDF5 buffers, so this is an estimate, not a bound.
 constexpr double bytesPerParticleBase = 1450.0;
 constexpr double bytesPerPair = 28.0;
+// The mesh fill (MeshFill.cpp) keeps, per lattice line along x, a CSR offset (8 B) and a vector
+// of crossings (24 B): two small meshes far apart in y and z make many lines and few particles.
+constexpr double fillBytesPerLine = 32.0;
 // Particle indices are 32-bit (LocalIndex, maxLatticePoints); CSR positions are 64-bit.
 constexpr double pi = 3.14159265358979323846;
 
@@ -870,6 +873,8 @@ BodySize estimateBodySize(CaseBody const& b, int dim)
     }
     auto const cells = latticeCells(dim, lo, hi, b.spacing);
     s.latticePoints = cells[0] * cells[1] * cells[2];
+    if (b.shape == "mesh")
+        s.fillBytes = cells[1] * cells[2] * fillBytesPerLine;
     s.particles = std::max(1.0, keep * s.latticePoints);
     std::string extent;
     for (int d = 0; d < dim; ++d)
@@ -920,6 +925,17 @@ void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit, int ranks)
             refuse(b, fmt::format("{} lattice points", formatCount(sizes[b].latticePoints)),
                    fmt::format("at most {:.0f} (32-bit particle indices): {}", maxLatticePoints,
                                smaller));
+    for (std::size_t b = 0; b < c.bodies.size(); ++b)
+        if (!(sizes[b].fillBytes <= limit.bytes))
+            throw CaseError(fmt::format(
+                "{}: key '{}.spacing': filling the mesh of body '{}' ({}) needs about {} for its {} "
+                "lattice lines before it makes a particle: found more than the {} of {}, expected a "
+                "case that fits: a larger spacing, or the mesh's parts as separate bodies (its "
+                "bounding box is mostly empty: {} particles of {} lattice points)",
+                c.bodies[b].spacingWhere, c.bodies[b].path, c.bodies[b].name, sizes[b].shape,
+                formatBytes(sizes[b].fillBytes), formatCount(sizes[b].fillBytes / fillBytesPerLine),
+                formatBytes(limit.bytes), limit.source, formatCount(sizes[b].particles),
+                formatCount(sizes[b].latticePoints)));
     if (!(particles <= maxLatticePoints))
         refuse(
             largest, fmt::format("{} particles in all", formatCount(particles)),

@@ -129,6 +129,7 @@ struct BodySize
     double particles = 0.0;        // particles the body keeps
     double pairsPerParticle = 0.0; // reference neighbours of an inner lattice particle, self too
     double bytesPerParticle = 0.0;
+    double fillBytes = 0.0; // a mesh body's fill, before any particle exists (MeshFill.hpp)
     std::string shape; // for messages: "a box of 1 x 0.5 m at spacing 0.001 m"
 };
 BodySize estimateBodySize(CaseBody const& b, int dim);

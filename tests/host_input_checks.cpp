@@ -8,6 +8,7 @@
 
 #include "HostRunHelpers.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
@@ -182,6 +183,59 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
     EXPECT_EQ(command("check " + file + " --max-memory 1Q", out, err), 1);
     EXPECT_NE(err.find("--max-memory: found '1Q', expected a number of bytes"), std::string::npos)
         << err;
+}
+
+TEST(InputChecks, AMeshFillThatNeedsMoreThanTheLimitIsRefusedAtTheSpacing)
+{
+    // Issue 36: two tiny cubes far apart passed the size check (it scales the bounding box's
+    // lattice by the mesh's volume fraction: 2 particles) and the fill then allocated per lattice
+    // line of the bounding box (51 GB for 1.3 kB of mesh). Here: two 1 mm cubes at opposite
+    // corners of a 1 mm x 1 m x 1 m box, spacing 1 mm: 1000 x 1000 lines of 32 B = 30.5 MiB.
+    std::ifstream cube(std::string(TLSPH_SOURCE_DIR) + "/tests/data/meshes/cube.obj");
+    std::string line, vertices, faces, shifted, shiftedFaces;
+    while (std::getline(cube, line))
+    {
+        std::istringstream in(line);
+        std::string kind;
+        in >> kind;
+        if (kind == "v")
+        {
+            double x, y, z;
+            in >> x >> y >> z;
+            vertices += fmt::format("v {} {} {}\n", 1e-3 * x, 1e-3 * y, 1e-3 * z);
+            shifted += fmt::format("v {} {} {}\n", 1e-3 * x, 0.999 + 1e-3 * y, 0.999 + 1e-3 * z);
+        }
+        else if (kind == "f")
+        {
+            int a, b, c;
+            in >> a >> b >> c;
+            faces += fmt::format("f {} {} {}\n", a, b, c);
+            shiftedFaces += fmt::format("f {} {} {}\n", a + 8, b + 8, c + 8);
+        }
+    }
+    writeFile("far_cubes.obj", vertices + shifted + faces + shiftedFaces);
+    auto const file = writeFile("far_cubes.yaml", "problem: dynamics\n"
+                                                  "dimension: 3\n"
+                                                  "bodies:\n"
+                                                  "  - {name: cubes, shape: mesh, file: far_cubes.obj,\n"
+                                                  "     spacing: 0.001, material: steel_elastic}\n"
+                                                  "time: {end_time: 1.0e-6}\n");
+    auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(file));
+    auto const size = tlsph::estimateBodySize(c.bodies[0], 3);
+    EXPECT_NEAR(size.particles, 2.0, 1e-4); // the bounding box is 1 mm x (0.999 + 0.001 m)^2
+    EXPECT_NEAR(size.fillBytes, 1000.0 * 1000.0 * 32.0, 1e-6);
+    try
+    {
+        tlsph::buildParticles(c, {1.0e7, "a test limit"});
+        FAIL() << "accepted";
+    }
+    catch (tlsph::CaseError const& e)
+    {
+        std::string const m = e.what();
+        EXPECT_EQ(m.rfind(file + ":5:15: key 'bodies[0].spacing': filling the mesh of body 'cubes'", 0), 0u) << m;
+        EXPECT_NE(m.find("needs about 30.5 MiB for its 1e+06 lattice lines"), std::string::npos) << m;
+    }
+    EXPECT_EQ(tlsph::buildParticles(c, {1.0e9, "a test limit"}).size(), 2u);
 }
 
 TEST(InputChecks, ParticleFileStrayPointRuleIsThreeKernelRadii)
