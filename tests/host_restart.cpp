@@ -709,6 +709,44 @@ TEST(Restart, SigtermFinishesTheStepWritesACheckpointAndResumesBitwise)
     EXPECT_TRUE(slurp(full + "/timeseries.csv") == slurp(part + "/timeseries.csv"));
 }
 
+#ifdef TLSPH_MPIEXEC
+TEST(Restart, UnderMpirunASignalEndsEveryRankWith128PlusTheSignalAndAResumableCheckpoint)
+{
+    // The ranks are mpirun's children on one machine; a batch system's time limit signals them
+    // all (Slurm signals every task of the step). Each rank finishes the step and the ranks write
+    // one checkpoint together; mpirun then reports the ranks' 143.
+    auto const file = writeCase("bar_mpi_sigterm", barCase(2.0e-4, 0)); // about 1.5 s on 2 ranks
+    auto const full = scratch("mpi_sigterm_full"), part = scratch("mpi_sigterm_part");
+    std::string err;
+    ASSERT_EQ(command("run " + file + " --no-plot --threads 1 --output " + full, err), 0) << err;
+    std::string const first = part + "/particles_000000000.h5";
+    std::string const mpirun = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                               "OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1 " +
+                               std::string(TLSPH_MPIEXEC) + " -n 2 ";
+    std::string const script = "( " + mpirun + TLSPH_EXE + " run " + file + " --no-plot --threads 1 --output " + part +
+                               " > " + part + ".out 2> " + part + ".err & pid=$!; i=0; while [ ! -e " + first +
+                               " ] && [ $i -lt 20000 ]; do sleep 0.001; i=$((i+1)); done; sleep 0.05; "
+                               "pkill -TERM -P $pid; wait $pid; echo $? > " + part + ".rc )";
+    std::system(("bash -c '" + script + "'").c_str());
+    ASSERT_EQ(slurp(part + ".rc"), "143\n") << slurp(part + ".err");
+    std::string const e = slurp(part + ".err");
+    std::string const said = "tlsph: error: interrupted by SIGTERM at step";
+    ASSERT_NE(e.find(said), std::string::npos) << e;
+    EXPECT_EQ(e.find(said), e.rfind(said)) << "one message, from rank 0:\n" << e;
+    std::string const summary = slurp(part + "/summary.json");
+    EXPECT_NE(summary.find("\"status\": \"interrupted\""), std::string::npos) << summary;
+    EXPECT_NE(summary.find("\"exit_code\": 143"), std::string::npos) << summary;
+    auto const interrupted = tlsph::latestCheckpoint(part);
+    ASSERT_FALSE(interrupted.empty());
+    ASSERT_NE(fs::path(interrupted).filename(), fs::path(tlsph::latestCheckpoint(full)).filename())
+        << "the run finished before the signal";
+    // The two ranks' checkpoint continues on one process to the uninterrupted run's end.
+    ASSERT_EQ(command("run " + file + " --no-plot --threads 1 --restart " + part, err), 0) << err;
+    auto const last = tlsph::latestCheckpoint(full);
+    expectIdenticalCheckpoints(last, part + "/" + fs::path(last).filename().string());
+}
+#endif
+
 TEST(Restart, AFailedWriteStopsTheRunAndLeavesOnlyCompleteFiles)
 {
     // A file-size limit (ulimit -f, in KiB) stands for a full disk: the write fails with EFBIG.
