@@ -319,7 +319,7 @@ TriangleMesh parseMesh(CaseNode const& n, std::string const& given, std::string 
     catch (std::exception const& e)
     {
         n.fail("file", "'" + given + "', which " + e.what(),
-               "a mesh file Assimp reads (STL ASCII or binary, OBJ, PLY, OFF, ...)");
+               "a mesh file: STL (ASCII or binary), OBJ, PLY or OFF");
     }
     MeshTransform t;
     t.scale = n.getDouble("scale", 1.0, CaseNode::positive());
@@ -430,7 +430,7 @@ CaseBody parseBody(CaseNode const& n, int dim, std::string const& caseDir,
         if (p.is_relative())
             p = fs::path(caseDir) / p;
         std::string const expected =
-            b.shape == "mesh" ? "a mesh file (STL, OBJ, PLY, OFF, ...)" : "a particle CSV file";
+            b.shape == "mesh" ? "a mesh file (STL, OBJ, PLY or OFF)" : "a particle CSV file";
         if (!fs::exists(p))
             n.fail("file", "'" + printable(f) + "' (no such file: " + printable(p.string()) + ")", expected);
         // A pipe or a device (/dev/zero) was read without end.
