@@ -31,7 +31,6 @@ find_package(KokkosKernels REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json REQUIRED)
-find_package(assimp REQUIRED) # shape: mesh (STL, OBJ, ...)
 # Many ranks need MPI and a parallel HDF5 (Debian: libhdf5-openmpi-dev, beside the serial
 # libhdf5-dev): every rank writes its rows of each frame and checkpoint through MPI-IO.
 set(TLSPH_HAVE_MPI OFF)

@@ -3,6 +3,7 @@
 #
 #   scripts/install-deps.sh            Debian packages + Kokkos/Kokkos Kernels 3.4.1 (OpenMP+Serial)
 #   scripts/install-deps.sh --cuda     also a CUDA Kokkos 3.4.1 ($TLSPH_CUDA_ARCH, default HOPPER90)
+#   scripts/install-deps.sh --fuzz     also clang with libFuzzer (scripts/fuzz.sh)
 #   scripts/install-deps.sh --print-prefix [--cuda]   print the Kokkos prefix and exit
 #
 # Kokkos is built from Debian's own `trilinos` 13.2 source package, fetched through the system's apt
@@ -20,12 +21,14 @@ TRILINOS_SHA256=0ddb47784ba7b8a6b9a07a4822b33be508feb4ccd54301b2a5d10c9e54524b90
 CACHE=${TLSPH_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/tlsph}
 JOBS=${TLSPH_JOBS:-$(nproc)}
 WANT_CUDA=0
+WANT_FUZZ=0
 PRINT_PREFIX=0
 for arg in "$@"; do
   case "$arg" in
     --cuda) WANT_CUDA=1 ;;
+    --fuzz) WANT_FUZZ=1 ;;
     --print-prefix) PRINT_PREFIX=1 ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
     *) echo "install-deps: unknown option '$arg' (try --help)" >&2; exit 2 ;;
   esac
 done
@@ -58,8 +61,9 @@ fi
 # ---------------------------------------------------------------- Debian packages
 PACKAGES=(build-essential cmake ninja-build pkg-config dpkg-dev
   libhdf5-dev hdf5-tools libgtest-dev libgmock-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev libassimp-dev libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
+  libyaml-cpp-dev libcli11-dev libfmt-dev nlohmann-json3-dev  libopenmpi-dev openmpi-bin libhdf5-openmpi-dev
   python3 python3-h5py python3-matplotlib python3-numpy)
+[ "$WANT_FUZZ" = 1 ] && PACKAGES+=(clang libclang-rt-14-dev)
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")

@@ -3,7 +3,7 @@
 
     python3 scripts/make_meshes.py
 
-Good meshes: a unit cube (ASCII STL, binary STL, OBJ), a sphere (a subdivided octahedron projected
+Good meshes: a unit cube (ASCII STL, binary STL, OBJ, OFF, PLY in ASCII and both binary orders), a sphere (a subdivided octahedron projected
 onto the sphere, so its bounding box is the sphere's) in metres and in millimetres, a torus
 (non-convex, genus 1) and the Taylor bar's cylinder. Bad meshes: a box with a missing face (open),
 a cube with one triangle turned over (inconsistent normals), a flat double-sided square (zero
@@ -109,16 +109,45 @@ def write_stl_binary(path, tris):
             f.write(struct.pack("<H", 0))
 
 
-def write_obj(path, tris):
+def indexed(tris, first):
     index, verts, faces = {}, [], []
     for t in tris:
         face = []
         for p in t:
             if p not in index:
-                index[p] = len(verts) + 1
+                index[p] = len(verts) + first
                 verts.append(p)
             face.append(index[p])
         faces.append(face)
+    return verts, faces
+
+
+def write_off(path, tris):
+    verts, faces = indexed(tris, 0)
+    with open(path, "w") as f:
+        f.write("OFF\n# tlsph scripts/make_meshes.py\n%d %d 0\n" % (len(verts), len(faces)))
+        for p in verts:
+            f.write("%.9g %.9g %.9g\n" % p)
+        for a, b, c in faces:
+            f.write("3 %d %d %d\n" % (a, b, c))
+
+
+def write_ply(path, tris, form):
+    """form: ascii, binary_little_endian or binary_big_endian; double x y z, int indices."""
+    verts, faces = indexed(tris, 0)
+    with open(path, "wb") as f:
+        f.write(("ply\nformat %s 1.0\ncomment tlsph scripts/make_meshes.py\nelement vertex %d\n"
+                 "property double x\nproperty double y\nproperty double z\nelement face %d\n"
+                 "property list uchar int vertex_indices\nend_header\n" % (form, len(verts), len(faces))).encode())
+        order = "<" if form == "binary_little_endian" else ">"
+        for p in verts:
+            f.write(("%.17g %.17g %.17g\n" % p).encode() if form == "ascii" else struct.pack(order + "3d", *p))
+        for t in faces:
+            f.write(("3 %d %d %d\n" % tuple(t)).encode() if form == "ascii" else struct.pack(order + "B3i", 3, *t))
+
+
+def write_obj(path, tris):
+    verts, faces = indexed(tris, 1)
     with open(path, "w") as f:
         f.write("# tlsph scripts/make_meshes.py\n")
         for p in verts:
@@ -133,6 +162,10 @@ def main():
     write_stl_ascii(m("cube.stl"), cube())
     write_stl_binary(m("cube_binary.stl"), cube())
     write_obj(m("cube.obj"), cube())
+    write_off(m("cube.off"), cube())
+    write_ply(m("cube.ply"), cube(), "ascii")
+    write_ply(m("cube_le.ply"), cube(), "binary_little_endian")
+    write_ply(m("cube_be.ply"), cube(), "binary_big_endian")
     write_stl_binary(m("sphere_m.stl"), sphere(0.005, 3))
     write_stl_binary(m("sphere_mm.stl"), sphere(5.0, 3))
     write_obj(m("torus.obj"), torus(2.0, 0.75, 30, 15))
@@ -147,6 +180,20 @@ def main():
     write_stl_ascii(m("bad_flat.stl"), [(p0, p2, p1), (p0, p1, p3), (p1, p2, p3), (p2, p0, p3)])
     with open(m("bad_not_a_mesh.stl"), "w") as f:
         f.write("this is not a mesh\n")
+    # The cube with its last face naming a ninth vertex of eight.
+    with open(m("cube.obj")) as f:
+        lines = f.read().splitlines()
+    lines[-1] = "f 1 7 9"
+    with open(m("bad_face_index.obj"), "w") as f:
+        f.write("\n".join(lines) + "\n")
+    # Headers that announce far more than the file holds (a reader that believed them allocated
+    # until the memory ran out).
+    with open(m("bad_lying_header.ply"), "w") as f:
+        f.write("ply\nformat ascii 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
+                "property float z\nelement face 2000000000\nproperty list uchar int vertex_indices\n"
+                "end_header\n0 0 0\n")
+    with open(m("bad_lying_header.off"), "w") as f:
+        f.write("OFF\n100000000 100000000 0\n0 0 0\n")
     # The Taylor bar of cases/taylor_bar: D0 7.62 mm, L0 25.4 mm, in millimetres (scale: 0.001).
     write_stl_binary(os.path.join(TOP, "cases", "taylor_bar", "taylor_bar_cylinder_mm.stl"),
                      cylinder(3.81, 25.4, 64))

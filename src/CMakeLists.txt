@@ -6,7 +6,7 @@ target_include_directories(tlsph PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(tlsph PUBLIC Kokkos::kokkos Kokkos::kokkoskernels
-  PRIVATE hdf5::hdf5 yaml-cpp fmt::fmt nlohmann_json::nlohmann_json assimp::assimp)
+  PRIVATE hdf5::hdf5 yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(tlsph PRIVATE ${TLSPH_WARNINGS})
 if(TLSPH_HAVE_MPI)
   target_link_libraries(tlsph PUBLIC MPI::MPI_CXX)

@@ -1,8 +1,7 @@
 #include "TriangleMesh.hpp"
 
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
+#include "MeshFormats.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -37,170 +36,24 @@ struct PositionHash
 };
 } // namespace
 
-namespace
-{
-[[noreturn]] void badHeader(std::string const& what)
-{
-    throw std::runtime_error(what);
-}
-
-// The least number of bytes of the PLY body the header announces: every element's count times
-// the least bytes of one (a scalar's size, or a list's count; "0 " per value in ASCII).
-void checkPlyHeader(std::string const& head, double fileBytes)
-{
-    std::istringstream in(head);
-    std::string line;
-    bool ascii = true, ended = false;
-    double least = 0.0, count = 0.0, each = 0.0, headerBytes = 0.0;
-    auto const sizeOf = [](std::string const& t) -> double
-    {
-        for (auto const& [name, bytes] : std::vector<std::pair<std::string, double>>{
-                 {"char", 1}, {"uchar", 1}, {"int8", 1}, {"uint8", 1}, {"short", 2}, {"ushort", 2}, {"int16", 2},
-                 {"uint16", 2}, {"int", 4}, {"uint", 4}, {"int32", 4}, {"uint32", 4}, {"float", 4}, {"float32", 4},
-                 {"double", 8}, {"float64", 8}})
-            if (t == name)
-                return bytes;
-        return 1.0;
-    };
-    while (!ended && std::getline(in, line))
-    {
-        headerBytes += double(line.size()) + 1.0;
-        std::istringstream words(line);
-        std::string key;
-        words >> key;
-        if (key == "format")
-        {
-            std::string f;
-            words >> f;
-            ascii = f == "ascii";
-        }
-        else if (key == "element" || key == "end_header")
-        {
-            least += count * std::max(each, 1.0);
-            count = 0.0;
-            each = 0.0;
-            if (key == "end_header")
-                ended = true;
-            else
-            {
-                std::string name, n;
-                words >> name >> n;
-                char* end = nullptr;
-                count = std::strtod(n.c_str(), &end);
-                if (n.empty() || *end != '\0' || !(count >= 0.0))
-                    badHeader(fmt::format("has a PLY element '{}' with the count '{}'", name, n));
-            }
-        }
-        else if (key == "property")
-        {
-            std::string type;
-            words >> type;
-            if (type == "list")
-            {
-                std::string countType;
-                words >> countType;
-                each += ascii ? 2.0 : sizeOf(countType);
-            }
-            else
-                each += ascii ? 2.0 : sizeOf(type);
-        }
-    }
-    if (!ended)
-        return; // no header Assimp could take either: it refuses the file
-    if (headerBytes + least > fileBytes)
-        badHeader(fmt::format("has a PLY header that announces at least {:.4g} bytes of data, in a file of {:.0f} bytes",
-                              least, fileBytes));
-}
-
-// OFF: "OFF", then "vertices faces edges"; each vertex at least "0 0 0\n", each face "3 0 1 2\n".
-void checkOffHeader(std::string const& head, double fileBytes)
-{
-    std::istringstream in(head);
-    std::string line;
-    while (std::getline(in, line))
-    {
-        auto const first = line.find_first_not_of(" \t\r");
-        if (first == std::string::npos || line[first] == '#')
-            continue;
-        std::string const body = line.substr(first);
-        if (body.rfind("OFF", 0) == 0 && body.find_first_of("0123456789") == std::string::npos)
-            continue; // the keyword alone on its line
-        std::istringstream words(body.rfind("OFF", 0) == 0 ? body.substr(3) : body);
-        double vertices = 0.0, faces = 0.0;
-        if (!(words >> vertices >> faces) || !(vertices >= 0.0 && faces >= 0.0))
-            return; // Assimp refuses it
-        if (6.0 * vertices + 8.0 * faces > fileBytes)
-            badHeader(fmt::format("has an OFF header that announces {:.4g} vertices and {:.4g} faces, at least "
-                                  "{:.4g} bytes, in a file of {:.0f} bytes",
-                                  vertices, faces, 6.0 * vertices + 8.0 * faces, fileBytes));
-        return;
-    }
-}
-
-void checkMeshFile(std::string const& file)
-{
-    std::string ext = std::filesystem::path(file).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-    if (ext != ".stl" && ext != ".obj" && ext != ".ply" && ext != ".off")
-        badHeader("is not named .stl, .obj, .ply or .off (the formats tlsph reads)");
-    std::error_code ec;
-    double const bytes = double(std::filesystem::file_size(file, ec));
-    if (ec)
-        badHeader("cannot be read: " + ec.message());
-    if (bytes > maxMeshFileBytes)
-        badHeader(fmt::format("has {:.0f} bytes, more than the {:.0f} a mesh file may have", bytes, maxMeshFileBytes));
-    std::ifstream in(file, std::ios::binary);
-    std::string head(std::size_t(std::min(bytes, 65536.0)), '\0');
-    in.read(head.data(), std::streamsize(head.size()));
-    head.resize(std::size_t(in.gcount()));
-    if (ext == ".ply")
-        checkPlyHeader(head, bytes);
-    else if (ext == ".off")
-        checkOffHeader(head, bytes);
-}
-} // namespace
-
 TriangleMesh readTriangleMesh(std::string const& file)
 {
-    checkMeshFile(file);
-    Assimp::Importer importer;
-    // Triangulate polygons, bake the scene's node transforms into the vertices; no other
-    // processing (Assimp's own vertex joining also compares normals, which STL gives per face).
-    aiScene const* scene =
-        importer.ReadFile(file, aiProcess_Triangulate | aiProcess_PreTransformVertices);
-    if (!scene || !scene->mRootNode || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE))
-        throw std::runtime_error(std::string("could not read it as a mesh: ") +
-                                 importer.GetErrorString());
     TriangleMesh mesh;
     std::unordered_map<std::array<double, 3>, std::size_t, PositionHash> index;
-    long skipped = 0;
-    for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    for (auto const& t : readMeshTriangles(file))
     {
-        aiMesh const* am = scene->mMeshes[m];
-        std::vector<std::size_t> local(am->mNumVertices);
-        for (unsigned v = 0; v < am->mNumVertices; ++v)
+        std::array<std::size_t, 3> corners;
+        for (int c = 0; c < 3; ++c)
         {
-            std::array<double, 3> const p{double(am->mVertices[v].x), double(am->mVertices[v].y),
-                                          double(am->mVertices[v].z)};
-            auto const [it, added] = index.emplace(p, mesh.vertices.size());
+            auto const [it, added] = index.emplace(t[std::size_t(c)], mesh.vertices.size());
             if (added)
-                mesh.vertices.push_back(p);
-            local[v] = it->second;
+                mesh.vertices.push_back(t[std::size_t(c)]);
+            corners[std::size_t(c)] = it->second;
         }
-        for (unsigned f = 0; f < am->mNumFaces; ++f)
-        {
-            aiFace const& face = am->mFaces[f];
-            if (face.mNumIndices != 3)
-            {
-                ++skipped; // points and lines bound no volume
-                continue;
-            }
-            mesh.triangles.push_back(
-                {local[face.mIndices[0]], local[face.mIndices[1]], local[face.mIndices[2]]});
-        }
+        mesh.triangles.push_back(corners);
     }
     if (mesh.triangles.empty())
-        throw std::runtime_error(fmt::format("the file holds no triangles ({} points or lines)", skipped));
+        throw std::runtime_error("holds no triangles");
     return mesh;
 }
 

@@ -1,9 +1,9 @@
 #pragma once
-// Closed triangle surfaces from CAD files, for bodies of `shape: mesh`: read with Assimp (STL
-// ASCII and binary, OBJ, PLY and OFF, by the file's extension), welded into one indexed
-// mesh (vertices at the same position become one, whatever normals or texture coordinates the
-// file gives them), transformed into the case's frame, and checked: a body needs a closed,
-// consistently oriented, two-manifold surface with a volume.
+// Closed triangle surfaces from CAD files, for bodies of `shape: mesh`: read by tlsph's own
+// readers (MeshFormats.hpp: STL, OBJ, PLY, OFF), welded into one indexed mesh (corners at the
+// same position become one vertex, whatever normals or texture coordinates the file gives them),
+// transformed into the case's frame, and checked: a body needs a closed, consistently oriented,
+// two-manifold surface with a volume.
 #include <array>
 #include <cstddef>
 #include <string>
@@ -17,12 +17,8 @@ struct TriangleMesh
     std::vector<std::array<std::size_t, 3>> triangles;
 };
 
-// Reads every mesh of the file's scene into one welded mesh; throws std::runtime_error with
-// the reader's reason when the file cannot be read or holds no triangles. Before Assimp sees the
-// file: its extension must be one of the four formats, it must be at most maxMeshFileBytes, and
-// the counts a PLY or OFF header announces must fit in the file's size (a 178-byte PLY header
-// announcing 2e9 vertices made Assimp allocate until the memory ran out).
-constexpr double maxMeshFileBytes = 1024.0 * 1024.0 * 1024.0;
+// Reads the file's triangles into one welded mesh; throws std::runtime_error with the reader's
+// reason when the file cannot be read or holds no triangles.
 TriangleMesh readTriangleMesh(std::string const& file);
 TriangleMesh readTriangleMesh(std::string const& file);
 

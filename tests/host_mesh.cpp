@@ -45,7 +45,8 @@ TEST(Mesh, ACubeInEveryFormatIsTheBoxLattice)
     // x = 0 and x = 1): the case that needs the watertight tie rule.
     auto const box = tlsph::latticeBox(3, {0.0, 0.0, 0.0}, {0.01, 0.01, 0.01}, 0.001);
     ASSERT_EQ(box.size(), 1000u);
-    for (std::string const f : {"cube.stl", "cube_binary.stl", "cube.obj"})
+    for (std::string const f : {"cube.stl", "cube_binary.stl", "cube.obj", "cube.off", "cube.ply", "cube_le.ply",
+                                "cube_be.ply"})
     {
         SCOPED_TRACE(f);
         auto const m = scaled(f, 0.01);

@@ -1,4 +1,4 @@
-# expect: key 'bodies[0].file' | bad_not_a_mesh.stl' | could not read it as a mesh | expected a mesh file: STL (ASCII or binary), OBJ, PLY or OFF
+# expect: key 'bodies[0].file' | bad_not_a_mesh.stl' | is neither a binary STL | expected a mesh file: STL (ASCII or binary), OBJ, PLY or OFF
 problem: dynamics
 dimension: 3
 bodies:
