@@ -15,6 +15,10 @@ echo "[test] running ctest (main build)"
 (cd "$build" && ctest --output-on-failure -j "$(nproc)")
 echo "[test] running ctest (device-shaped host build: the GPU's code path)"
 (cd "$shaped" && ctest --output-on-failure -j "$(nproc)")
+# The readers of case, particle, mesh and checkpoint files under libFuzzer, ASan and UBSan: 3000
+# inputs per target from a fixed seed (about 2 minutes with the build; tests/fuzz).
+echo "[test] fuzzing the readers (scripts/fuzz.sh)"
+bash "$top/scripts/fuzz.sh" --runs 3000 "${TLSPH_FUZZ_BUILD_DIR:-$top/build-fuzz}"
 # The GPU machine's script, run on the host (scripts/gpu-check.sh --dry-run), and the CUDA bundle
 # it would carry there (size and shared-library closure checked) where the CUDA build exists.
 echo "[test] gpu-check dry run on the host bundle"

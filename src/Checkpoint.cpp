@@ -13,7 +13,10 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -25,9 +28,73 @@ namespace fs = std::filesystem;
 namespace
 {
 // 2: solver state (pair mask, hourglass force, contact), checksums and the physics fingerprint.
-int const formatVersion = 6; // 3: per-particle work accumulators, the next step's limit; 4: pair integrity;
+int const formatVersion = 7; // 3: per-particle work accumulators, the next step's limit; 4: pair integrity;
                              // 5: reference rows in global-id order (the pair masks of 4 are in search order);
-                             // 6: checksums unit by unit (written by every rank of a run)
+                             // 6: checksums unit by unit (written by every rank of a run); 7: the seal
+
+// The seal: HDF5's user block, the file's first 512 bytes, which HDF5 leaves to the application,
+// holds "tlsph checkpoint seal fnv1a64=<16 hex digits> bytes=<n>" of the bytes after it. A restart
+// compares it before HDF5 parses anything: libhdf5 1.10 reads past its buffers on some damaged
+// files (tests/fuzz found a heap overflow in H5Aopen), so a file that is not byte for byte the
+// one tlsph wrote never reaches it. It detects damage, not forgery (Checksum.hpp).
+constexpr std::size_t sealBytes = 512;
+std::string const sealPrefix = "tlsph checkpoint seal fnv1a64=";
+
+// FNV-1a of the bytes after the seal, and their number.
+std::pair<std::string, std::uint64_t> sealedBytesChecksum(std::string const& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw std::runtime_error("cannot open checkpoint '" + path + "'");
+    in.seekg(std::streamoff(sealBytes));
+    Fnv1a h;
+    std::uint64_t n = 0;
+    std::vector<char> buffer(1 << 20);
+    while (in)
+    {
+        in.read(buffer.data(), std::streamsize(buffer.size()));
+        auto const got = std::size_t(in.gcount());
+        h.add(buffer.data(), got);
+        n += got;
+    }
+    return {h.hex(), n};
+}
+
+void sealFile(std::string const& path)
+{
+    auto const [sum, n] = sealedBytesChecksum(path);
+    std::string seal = sealPrefix + sum + " bytes=" + std::to_string(n) + "\n";
+    seal.resize(sealBytes, '\0');
+    int const fd = ::open(path.c_str(), O_WRONLY);
+    if (fd < 0)
+        throwIoError("open", path, errno);
+    ssize_t const w = ::pwrite(fd, seal.data(), seal.size(), 0);
+    int const err = errno;
+    ::close(fd);
+    if (w != ssize_t(seal.size()))
+        throwIoError("seal", path, w < 0 ? err : EIO);
+}
+
+// Throws unless the file's bytes are those its seal names.
+void checkSeal(std::string const& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw std::runtime_error("cannot open checkpoint '" + path + "'");
+    std::string head(sealBytes, '\0');
+    in.read(head.data(), std::streamsize(head.size()));
+    if (std::size_t(in.gcount()) != sealBytes || head.rfind(sealPrefix, 0) != 0)
+        throw std::runtime_error("'" + path + "' is not a sealed tlsph checkpoint (format " +
+                                 std::to_string(formatVersion) +
+                                 "; an older tlsph, another program, or a damaged first block)");
+    in.close();
+    auto const [sum, n] = sealedBytesChecksum(path);
+    std::string const expected = sealPrefix + sum + " bytes=" + std::to_string(n) + "\n";
+    if (head.compare(0, expected.size(), expected) != 0)
+        throw std::runtime_error("checkpoint '" + path + "' is damaged: its bytes do not match its seal (" +
+                                 head.substr(sealPrefix.size(), std::min<std::size_t>(head.find('\n'), 60) - sealPrefix.size()) +
+                                 ", found fnv1a64=" + sum + " bytes=" + std::to_string(n) + ")");
+}
 
 // The dimensions of a view's rows (after the first).
 template <class View>
@@ -212,6 +279,11 @@ void checkScalars(std::string const& path, Checkpoint const& c)
 }
 } // namespace
 
+void sealCheckpoint(std::string const& path)
+{
+    sealFile(path);
+}
+
 std::string checkpointName(long step)
 {
     return fmt::format("checkpoint_{:09d}.h5", step);
@@ -248,7 +320,7 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks cons
         throw std::runtime_error("could not write checkpoint '" + path + "': " + error);
     try
     {
-        auto f = Hdf5File::create(tmp, ranks.fileComm());
+        auto f = Hdf5File::create(tmp, ranks.fileComm(), sealBytes);
         f.attribute("format", std::string("tlsph checkpoint"));
         f.attribute("format_version", long(formatVersion));
         f.attribute("layout", std::string("rows in global-id order"));
@@ -321,7 +393,10 @@ void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks cons
         f.attribute("complete", long(1)); // written last
         f.close();
         if (ranks.root())
+        {
+            sealFile(tmp);
             syncFile(tmp);
+        }
     }
     catch (std::exception const& e)
     {
@@ -365,6 +440,19 @@ std::vector<std::string> splitNames(std::string const& names)
 
 Checkpoint readCheckpoint(std::string const& path, RunRanks const& ranks)
 {
+    std::string sealed;
+    if (ranks.root())
+        try
+        {
+            checkSeal(path);
+        }
+        catch (std::exception const& e)
+        {
+            sealed = e.what();
+        }
+    sealed = ranks.firstError(sealed);
+    if (!sealed.empty())
+        throw std::runtime_error(sealed);
     auto f = Hdf5File::openReadOnly(path, ranks.fileComm());
     Checkpoint c;
     if (f.stringAttribute("format") != "tlsph checkpoint")

@@ -36,8 +36,12 @@ struct Checkpoint
 
 // Collective on many ranks: every rank passes its block.
 void writeCheckpoint(std::string const& path, Checkpoint const& c, RunRanks const& ranks = RunRanks(true));
-// Reads and checks a checkpoint (format, completeness, checksums, finite and non-negative time,
-// step and time step); throws std::runtime_error naming the file and what is wrong. On many
+// Seals a checkpoint file again after a deliberate edit of its HDF5 content (tests of the checks
+// behind the seal; a repair tool): its first 512 bytes get the checksum of the rest.
+void sealCheckpoint(std::string const& path);
+// Reads and checks a checkpoint: its seal first (the FNV-1a of its bytes in its first 512, checked
+// before HDF5 parses the file), then format, completeness, checksums, finite and non-negative
+// time, step and time step; throws std::runtime_error naming the file and what is wrong. On many
 // ranks (collective): each rank its block (RunRanks::block), the same verdict on every rank.
 Checkpoint readCheckpoint(std::string const& path, RunRanks const& ranks = RunRanks(true));
 // The newest complete checkpoint_<step>.h5 in `dir` that reads back ("" if none), among the

@@ -298,12 +298,17 @@ struct Access
 };
 } // namespace
 
-Hdf5File Hdf5File::create(std::string const& path, FileComm comm)
+Hdf5File Hdf5File::create(std::string const& path, FileComm comm, std::size_t userBlock)
 {
     silence();
     Access const access(comm);
+    hid_t const creation = userBlock > 0 ? H5Pcreate(H5P_FILE_CREATE) : H5P_DEFAULT;
+    if (userBlock > 0)
+        H5Pset_userblock(creation, hsize_t(userBlock));
     errno = 0;
-    hid_t const id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.id);
+    hid_t const id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, creation, access.id);
+    if (userBlock > 0)
+        H5Pclose(creation);
     if (id < 0)
         fail(path, "could not create the file" + systemReason(errno));
     Hdf5File f(id, path);

@@ -40,7 +40,9 @@ struct Rows
 class Hdf5File
 {
   public:
-    static Hdf5File create(std::string const& path, FileComm comm = oneProcess); // truncates
+    // Truncates; `userBlock` bytes (0, or a power of 2 from 512) at the start are left to the
+    // caller (HDF5's user block).
+    static Hdf5File create(std::string const& path, FileComm comm = oneProcess, std::size_t userBlock = 0);
     static Hdf5File openReadOnly(std::string const& path, FileComm comm = oneProcess);
     Hdf5File(Hdf5File&& o) noexcept;
     Hdf5File& operator=(Hdf5File&&) = delete;

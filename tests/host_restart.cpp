@@ -532,11 +532,26 @@ TEST(Restart, DamagedOrDoctoredCheckpointsAreRefused)
     ASSERT_EQ(run(file, out).status, "finished");
     std::string const good = out + "/" + tlsph::checkpointName(50);
     EXPECT_EQ(readError(good), "");
+    // Any byte changed, wherever it is (HDF5's own structures too: libhdf5 1.10 overran a buffer
+    // on a fuzzed file), is refused by the seal before HDF5 parses the file.
+    std::string const original = slurp(good);
+    for (std::size_t at : {std::size_t(600), original.size() / 2, original.size() - 1})
+    {
+        std::string damaged = original;
+        damaged[at] = char(damaged[at] ^ 0x10);
+        std::string const bad = out + "/byte_" + std::to_string(at) + ".h5";
+        std::ofstream(bad, std::ios::binary) << damaged;
+        std::string const e = readError(bad);
+        EXPECT_NE(e.find("is damaged: its bytes do not match its seal"), std::string::npos) << at << ": " << e;
+    }
+    EXPECT_NE(readError(out + "/particles_000000000.h5").find("is not a sealed tlsph checkpoint"), std::string::npos)
+        << readError(out + "/particles_000000000.h5");
     for (std::string const set : {"v", "x", "sigma", "solver_hourglass_force"})
     {
         std::string const bad = out + "/bitflip_" + set + ".h5";
         fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
         flipBit(bad, set, 7);
+        tlsph::sealCheckpoint(bad); // past the seal: the dataset's own checksum
         std::string const e = readError(bad);
         EXPECT_NE(e.find("dataset '" + set + "' does not match its checksum"), std::string::npos) << e;
     }
@@ -544,6 +559,8 @@ TEST(Restart, DamagedOrDoctoredCheckpointsAreRefused)
     std::string const bad = out + "/time.h5";
     fs::copy_file(good, bad, fs::copy_options::overwrite_existing);
     setAttribute(bad, "time", H5T_NATIVE_DOUBLE, -1.0);
+    EXPECT_NE(readError(bad).find("its bytes do not match its seal"), std::string::npos) << readError(bad);
+    tlsph::sealCheckpoint(bad);
     EXPECT_NE(readError(bad).find("scalars (time, step, counters) do not match"), std::string::npos);
     // An edited particle count: refused against the file's rows before anything is allocated
     // (3e6 cost 1.4 GB before the shape check refused it).
@@ -553,6 +570,7 @@ TEST(Restart, DamagedOrDoctoredCheckpointsAreRefused)
         std::string const edited = out + "/particles.h5";
         fs::copy_file(good, edited, fs::copy_options::overwrite_existing);
         setAttribute(edited, "particles", H5T_NATIVE_LONG, n);
+        tlsph::sealCheckpoint(edited);
         EXPECT_NE(readError(edited).find("its attribute 'particles' is " + std::to_string(n) +
                                          " but its dataset 'gid' has " + std::to_string(rowsInFile) +
                                          " rows (the file is damaged)"),
