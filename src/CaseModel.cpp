@@ -1215,9 +1215,34 @@ void checkParticleCloud(CaseBody const& b, int bodyIndex, int dim, ParticleBuild
     agreeOrThrow(ranks, error, at);
 }
 
+// How deep p lies inside the shape of a box, cylinder or sphere body (> 0 inside; the distance
+// to the nearest face, or to the curved surface); -1 for other shapes (files, meshes) and outside.
+double depthInsideShape(CaseBody const& b, int dim, Point3 const& p)
+{
+    double depth = std::numeric_limits<double>::infinity();
+    if (b.shape == "box")
+    {
+        for (int d = 0; d < dim; ++d)
+            depth = std::min({depth, p[d] - b.lo[d], b.hi[d] - p[d]});
+        return depth > 0.0 ? depth : -1.0;
+    }
+    if (b.shape != "cylinder" && b.shape != "sphere")
+        return -1.0;
+    int const along = (b.shape == "cylinder" && dim == 3) ? b.axis : -1;
+    double r2 = 0.0;
+    for (int d = 0; d < dim; ++d)
+        if (d == along)
+            depth = std::min({depth, p[d] - b.center[d], b.center[d] + b.length - p[d]});
+        else
+            r2 += (p[d] - b.center[d]) * (p[d] - b.center[d]);
+    depth = std::min(depth, b.radius - std::sqrt(r2));
+    return depth > 0.0 ? depth : -1.0;
+}
+
 void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb, std::vector<char> const& owned,
                   RunRanks const& ranks)
 {
+
     // Particles of different bodies closer than half the smaller spacing: the bodies overlap.
     double maxSpacing = 0.0;
     for (auto const& b : c.bodies)
@@ -1274,6 +1299,37 @@ void checkOverlap(DynamicsCase const& c, ParticleBuilder const& pb, std::vector<
                     }
                 }
     agreeOrThrow(ranks, error, at);
+    // A particle more than a quarter of a body's spacing inside that body's box, cylinder or
+    // sphere belongs to another body that overlaps it, whatever the two lattices' offsets (two
+    // lattices shifted by half a spacing keep their particles half a spacing apart).
+    std::string inside;
+    long insideAt = 0;
+    for (std::size_t i = 0; i < pb.size() && inside.empty(); ++i)
+    {
+        if (!owned[i])
+            continue;
+        for (std::size_t a = 0; a < c.bodies.size(); ++a)
+        {
+            if (int(a) == pb.body[i])
+                continue;
+            double const depth = depthInsideShape(c.bodies[a], c.dim, pb.X[i]);
+            if (depth > 0.25 * c.bodies[a].spacing)
+            {
+                auto const& other = c.bodies[std::size_t(pb.body[i])];
+                insideAt = long(pb.gid[i]);
+                inside = fmt::format(
+                    "{}: key 'bodies': bodies '{}' and '{}' overlap at the start: a particle of '{}' at ({:.6g}, "
+                    "{:.6g}, {:.6g}) lies {:.3g} m inside the {} of '{}', expected at most a quarter of its spacing "
+                    "({:.3g} m); move or shrink one of them",
+                    c.bodies[std::max(a, std::size_t(pb.body[i]))].where,
+                    c.bodies[std::min(a, std::size_t(pb.body[i]))].name,
+                    c.bodies[std::max(a, std::size_t(pb.body[i]))].name, other.name, pb.X[i][0],
+                    pb.X[i][1], pb.X[i][2], depth, c.bodies[a].shape, c.bodies[a].name, 0.25 * c.bodies[a].spacing);
+                break;
+            }
+        }
+    }
+    agreeOrThrow(ranks, inside, insideAt);
 }
 } // namespace
 
