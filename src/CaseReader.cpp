@@ -152,13 +152,17 @@ namespace
 // over the text, before any tree is walked.
 struct AliasBudget : YAML::EventHandler
 {
-    static constexpr double limit = 1e7; // values, aliases expanded
+    static constexpr double limit = 1e6; // values, aliases expanded
+    struct Exceeded // thrown out of the parser: yaml-cpp made 10^7 events of one fuzzed 2 kB file
+    {
+    };
 
     void OnDocumentStart(YAML::Mark const&) override {}
     void OnDocumentEnd() override {}
     void OnNull(YAML::Mark const& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
     void OnAlias(YAML::Mark const& mark, YAML::anchor_t anchor) override
     {
+        sawAlias = true;
         auto const it = sizes.find(anchor);
         add(mark, it == sizes.end() ? 1.0 : it->second);
     }
@@ -177,8 +181,8 @@ struct AliasBudget : YAML::EventHandler
     }
     void OnMapEnd() override { close(); }
 
-    bool exceeded = false;
-    YAML::Mark where; // the alias that passed the limit
+    bool exceeded = false, sawAlias = false;
+    YAML::Mark where; // the value that passed the limit
     double total = 0.0;
 
   private:
@@ -209,6 +213,7 @@ struct AliasBudget : YAML::EventHandler
         {
             exceeded = true;
             where = mark;
+            throw Exceeded{};
         }
     }
     std::vector<std::pair<YAML::anchor_t, double>> open;
@@ -252,14 +257,23 @@ CaseNode CaseNode::load(std::string const& file)
             std::istringstream events(text);
             YAML::Parser parser(events);
             AliasBudget budget;
-            while (!budget.exceeded && parser.HandleNextDocument(budget))
+            try
+            {
+                while (parser.HandleNextDocument(budget))
+                {
+                }
+            }
+            catch (AliasBudget::Exceeded const&)
             {
             }
+            std::string const at = file + ":" + std::to_string(budget.where.line + 1) + ":" +
+                                   std::to_string(budget.where.column + 1);
+            if (budget.exceeded && budget.sawAlias)
+                throw CaseError(at + ": found YAML aliases (*name) that expand the case to more than 1e6 values, "
+                                     "expected a case of at most 1e6 values with its aliases written out");
             if (budget.exceeded)
-                throw CaseError(file + ":" + std::to_string(budget.where.line + 1) + ":" +
-                                std::to_string(budget.where.column + 1) +
-                                ": found YAML aliases (*name) that expand the case to more than 1e7 values, "
-                                "expected a case of at most 1e7 values with its aliases written out");
+                throw CaseError(at + ": found more than 1e6 YAML values by this line (the parser repeats some "
+                                     "malformed flow collections), expected a case of at most 1e6 values");
         }
         std::istringstream in(text);
         std::vector<YAML::Node> const documents = YAML::LoadAll(in);

@@ -424,7 +424,7 @@ TEST(InputChecks, CaseFilesAreRegularBoundedAndWithoutAliases)
 {
     std::string out, err;
     // Twelve nested levels of ten aliases each, in 1 kB: 10^12 values once expanded (the key
-    // checks hung). Level k holds 1.1 x 10^k values: the budget, 1e7, passes at level 6, on its line.
+    // checks hung). Level k holds 10^(k+1) values: the budget, 1e6, passes at level 5, on its line.
     std::string bomb = barCase(10) + "x0: &a0 [x, x, x, x, x, x, x, x, x, x]\n";
     for (int k = 1; k <= 12; ++k)
     {
@@ -437,8 +437,8 @@ TEST(InputChecks, CaseFilesAreRegularBoundedAndWithoutAliases)
     auto const aliases = writeFile("aliases.yaml", bomb);
     EXPECT_LT(bomb.size(), 1200u);
     EXPECT_EQ(command("check " + aliases, out, err), 1);
-    EXPECT_NE(err.find(aliases + ":18:"), std::string::npos) << err;
-    EXPECT_NE(err.find("found YAML aliases (*name) that expand the case to more than 1e7 values"), std::string::npos)
+    EXPECT_NE(err.find(aliases + ":17:"), std::string::npos) << err;
+    EXPECT_NE(err.find("found YAML aliases (*name) that expand the case to more than 1e6 values"), std::string::npos)
         << err;
     // A pipe blocked for ever; a folder; more than 16 MiB.
     auto const fifo = scratchDir() + "/case_fifo.yaml";
