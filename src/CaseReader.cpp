@@ -272,7 +272,7 @@ CaseNode CaseNode::load(std::string const& file)
                 throw CaseError(at + ": found YAML aliases (*name) that expand the case to more than 1e6 values, "
                                      "expected a case of at most 1e6 values with its aliases written out");
             if (budget.exceeded)
-                throw CaseError(at + ": found more than 1e6 YAML values by this line (the parser repeats some "
+                throw CaseError(at + ": YAML syntax error: more than 1e6 values by this line (the parser repeats some "
                                      "malformed flow collections), expected a case of at most 1e6 values");
         }
         std::istringstream in(text);
