@@ -597,6 +597,10 @@ CaseContact parseContact(CaseNode const& n, std::vector<CaseBody> const& bodies)
                                       join(names) + ")");
                 }
             }
+            if (ab[0] == ab[1])
+                pair.failHere("found the body '" + bodies[std::size_t(ab[0])].name +
+                              "' paired with itself, expected two different bodies (a body's own particles "
+                              "interact through its reference pairs, not through contact)");
             c.pairs.push_back({ab[0], ab[1]});
         }
     return c;
@@ -1511,9 +1515,60 @@ CaseParticles buildCaseParticles(DynamicsCase const& c, MemoryLimit const& limit
     return out;
 }
 
+// The neighbour search bins the particles into cells of the largest support 2h over their bounding
+// box (tlsph/NeighborList.hpp: at most 2^28 cells): bodies far apart for their spacings make that
+// grid too large. The message names the two bodies that span the widest extent ("" if it fits).
+std::string searchGridError(DynamicsCase const& c, ParticleBuilder const& pb)
+{
+    if (pb.size() == 0)
+        return "";
+    double support = 0.0;
+    for (auto const& b : c.bodies)
+        support = std::max(support, 2.0 * b.hFactor * b.spacing);
+    double cells = 1.0;
+    int widest = 0;
+    double widestExtent = -1.0;
+    std::size_t lowest = 0, highest = 0;
+    for (int d = 0; d < c.dim; ++d)
+    {
+        std::size_t lo = 0, hi = 0;
+        for (std::size_t i = 1; i < pb.size(); ++i)
+        {
+            lo = pb.X[i][d] < pb.X[lo][d] ? i : lo;
+            hi = pb.X[i][d] > pb.X[hi][d] ? i : hi;
+        }
+        double const extent = pb.X[hi][d] - pb.X[lo][d];
+        cells *= std::floor(extent / support) + 1.0;
+        if (extent / support > widestExtent)
+        {
+            widestExtent = extent / support;
+            widest = d;
+            lowest = lo;
+            highest = hi;
+        }
+    }
+    if (cells <= double(1L << 28))
+        return "";
+    auto const& a = c.bodies[std::size_t(pb.body[lowest])];
+    auto const& b = c.bodies[std::size_t(pb.body[highest])];
+    return fmt::format(
+        "{}: key 'bodies': the particles span {:.4g} m in {} (from body '{}' to body '{}'), {:.3g} cells of the "
+        "largest kernel support ({:.3g} m) over the whole case: found more than the 2^28 cells the neighbour "
+        "search holds, expected bodies nearer to each other for their spacings (or separate cases)",
+        c.bodies.back().where, pb.X[highest][widest] - pb.X[lowest][widest], "xyz"[widest], a.name, b.name, cells,
+        support);
+}
+
+// Refused at the `bodies` key (on many ranks: the particles each rank holds, the verdict agreed).
+void checkSearchGrid(DynamicsCase const& c, ParticleBuilder const& pb, RunRanks const& ranks)
+{
+    agreeOrThrow(ranks, searchGridError(c, pb), 0);
+}
+
 void checkParticleNeighbours(DynamicsCase const& c, ParticleBuilder const& pb, std::vector<char> const& owned,
                              RunRanks const& ranks)
 {
+    checkSearchGrid(c, pb, ranks);
     if (c.bodies.size() > 1)
         checkOverlap(c, pb, owned, ranks);
     for (std::size_t b = 0; b < c.bodies.size(); ++b)
