@@ -10,6 +10,7 @@
 #include "Subprocess.hpp"
 #include "TimeSeriesFile.hpp"
 
+#include <tlsph/BodySetupError.hpp>
 #include <tlsph/Decomposition.hpp>
 #ifdef TLSPH_HAVE_MPI
 #include <tlsph/RankParticles.hpp>
@@ -309,6 +310,26 @@ void pruneCheckpoints(OutputManifest& manifest, int keep)
     auto const files = listedCheckpoints(manifest);
     for (std::size_t k = 0; k + std::size_t(keep) < files.size(); ++k)
         manifest.remove(files[k]);
+}
+
+// The solver built from the case's particles: a set-up error that a body's particles cause is
+// reported at that body's key (on another rank's body: at the bodies).
+template <class Make>
+CaseSolver solverOf(DynamicsCase const& c, Make&& make)
+{
+    try
+    {
+        return make();
+    }
+    catch (BodySetupError const& e)
+    {
+        if (e.body() >= 0 && e.body() < int(c.bodies.size()))
+        {
+            auto const& b = c.bodies[std::size_t(e.body())];
+            throw CaseError(fmt::format("{}: key '{}': body '{}': {}", b.where, b.path, b.name, e.what()));
+        }
+        throw CaseError(fmt::format("{}: key 'bodies': {}", c.bodies.front().where, e.what()));
+    }
 }
 
 double pWaveSpeed(BodyModel const& b)
@@ -840,7 +861,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         whole.particles = ParticleBuilder(c.dim);
         return CaseSolver(all, bodyModels(c), solverSettings(c));
     };
-    CaseSolver solver = makeSolver();
+    CaseSolver solver = solverOf(c, makeSolver);
     solver.setPhaseTiming(options.phaseTimers);
     ProbeReader probes(c, probeSelections, solver, ranks);
     long const n = ranks.sum(long(std::as_const(solver).particles().numOwned));
@@ -1122,7 +1143,8 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
                          : " per m^2",
             constrained[b]);
     }
-    CaseSolver solver(pb.build<DeviceMemory>(), bodyModels(c), solverSettings(c));
+    CaseSolver solver =
+        solverOf(c, [&] { return CaseSolver(pb.build<DeviceMemory>(), bodyModels(c), solverSettings(c)); });
     checkInitialTimeStep(c, solver);
     std::string written;
     if (!writeParticles.empty())

@@ -238,6 +238,30 @@ TEST(InputChecks, AMeshFillThatNeedsMoreThanTheLimitIsRefusedAtTheSpacing)
     EXPECT_EQ(tlsph::buildParticles(c, {1.0e9, "a test limit"}).size(), 2u);
 }
 
+TEST(InputChecks, ABodyWhoseCorrectionIsSingularIsRefusedAtItsKey)
+{
+    // A strip one particle thick: every particle's neighbours lie on one line, so the 2D gradient
+    // correction cannot be inverted. The solver finds it; the message was internal, without the
+    // case file's line and key (a fuzzed case found it).
+    auto const file = writeFile("strip.yaml", "problem: dynamics\n"
+                                              "dimension: 2\n"
+                                              "bodies:\n"
+                                              "  - {name: strip, shape: box, min: [0.0, 0.0], max: [0.01, 0.001],\n"
+                                              "     spacing: 0.001, material: steel_elastic}\n"
+                                              "time: {end_time: 1.0e-6}\n");
+    for (std::string const what : {std::string("check "), "run --no-plot --output " + scratchDir() + "/strip_out "})
+    {
+        std::string out, err;
+        EXPECT_EQ(command(what + file, out, err), 1) << what;
+        EXPECT_EQ(err.rfind("tlsph: error: " + file + ":4:5: key 'bodies[0]': body 'strip': the correction matrix of "
+                            "10 particle(s) is singular",
+                            0),
+                  0u)
+            << err;
+        EXPECT_FALSE(fs::exists(scratchDir() + "/strip_out")) << "a refused run left its folder";
+    }
+}
+
 TEST(InputChecks, ParticleFileStrayPointRuleIsThreeKernelRadii)
 {
     // A 2D 4 x 4 cloud at spacing 1 mm, h = 1.2 mm: 3 kernel radii = 7.2 mm. One more point at

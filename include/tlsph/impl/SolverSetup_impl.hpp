@@ -3,6 +3,7 @@
 // mirror particles, the reference list (sliced on a GPU), the corrected gradients, the reverse
 // pairs, pair failure and pre-cracks, contact; and the choice of the step's kernels by dimension
 // and gradient source (withKernels).
+#include <tlsph/BodySetupError.hpp>
 #include <tlsph/Solver.hpp>
 #include <tlsph/impl/PhaseTimer.hpp>
 #include <tlsph/step/PackedPairSums.hpp>
@@ -236,17 +237,19 @@ void Solver<MemorySpace>::setup()
     if (singular > 0)
     {
         std::string where = "on another rank";
+        int body = -1;
         if (count > 0)
         {
             auto bh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.body);
             auto Xh = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.X);
+            body = bh(first);
             where = "particle " + std::to_string(first) + " of body " + std::to_string(bh(first)) + " at X = (" +
                     std::to_string(Xh(first, 0)) + ", " + std::to_string(Xh(first, 1)) + ", " +
                     std::to_string(Xh(first, 2)) + ")";
         }
-        throw std::runtime_error("tlsph::Solver: the correction matrix of " + std::to_string(singular) +
-                                 " particle(s) is singular (too few or coplanar neighbours), first: " + where +
-                                 "; use more particles across the body or a larger smoothing length");
+        throw BodySetupError(body, "the correction matrix of " + std::to_string(singular) +
+                                       " particle(s) is singular (too few or coplanar neighbours), first: " + where +
+                                       "; use more particles across the body or a larger smoothing length");
     }
     // S_I, grad S_I and B_I are read again only where rows are recorrected (pairs that break,
     // updated Lagrangian rebuilds): elsewhere the step reads their factors A_I, c_I alone
