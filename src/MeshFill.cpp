@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace tlsph
@@ -126,19 +127,53 @@ void forEachMeshPoint(TriangleMesh const& mesh, double dx, double jitter, unsign
         });
 
     long latticePoints = 0, inside = 0;
-    forEachLatticePoint(3, lo, hi, dx, jitter, seed,
-                        [&](std::array<double, 3> const& p, std::array<std::int64_t, 3> const& c)
-                        {
-                            ++latticePoints;
-                            auto const& xs = crossings[std::size_t(c[2] * n[1] + c[1])];
-                            double const px = lo[0] + (double(c[0]) + 0.5) * dx; // the unjittered centre
-                            auto const before = std::lower_bound(xs.begin(), xs.end(), px) - xs.begin();
-                            if (before % 2 == 1)
+    if (jitter == 0.0)
+    {
+        // Only the inside runs of each line: the work is the lines and the particles, not the
+        // bounding box's lattice (two small parts far apart along x made 10^9 points to test).
+        // The same points in the same order as the loop below, which jitter needs (its random
+        // offsets are drawn point after point).
+        if (!(double(n[0]) * double(n[1]) * double(n[2]) <= maxLatticePoints))
+            throw std::length_error("tlsph::fillMesh: more lattice points than a particle index can address");
+        latticePoints = n[0] * n[1] * n[2];
+        for (long k = 0; k < n[2]; ++k)
+            for (long j = 0; j < n[1]; ++j)
+            {
+                auto const& xs = crossings[std::size_t(k * n[1] + j)];
+                std::array<double, 3> p{0.0, lo[1] + (double(j) + 0.5) * dx, lo[2] + (double(k) + 0.5) * dx};
+                for (std::size_t m = 0; m < xs.size(); m += 2)
+                {
+                    // Inside: an odd number of crossings before the point, xs[m] < x <= xs[m + 1]
+                    // (beyond the last crossing when their number is odd).
+                    double const end = m + 1 < xs.size() ? xs[m + 1] : std::numeric_limits<double>::infinity();
+                    long i = long(std::clamp(std::floor((xs[m] - lo[0]) / dx - 0.5), 0.0, double(n[0])));
+                    while (i < n[0] && lo[0] + (double(i) + 0.5) * dx <= xs[m])
+                        ++i;
+                    for (; i < n[0] && lo[0] + (double(i) + 0.5) * dx <= end; ++i)
+                    {
+                        p[0] = lo[0] + (double(i) + 0.5) * dx;
+                        ++inside;
+                        visit(p);
+                    }
+                }
+            }
+    }
+    else
+    {
+        forEachLatticePoint(3, lo, hi, dx, jitter, seed,
+                            [&](std::array<double, 3> const& p, std::array<std::int64_t, 3> const& c)
                             {
-                                ++inside;
-                                visit(p);
-                            }
-                        });
+                                ++latticePoints;
+                                auto const& xs = crossings[std::size_t(c[2] * n[1] + c[1])];
+                                double const px = lo[0] + (double(c[0]) + 0.5) * dx; // the unjittered centre
+                                auto const before = std::lower_bound(xs.begin(), xs.end(), px) - xs.begin();
+                                if (before % 2 == 1)
+                                {
+                                    ++inside;
+                                    visit(p);
+                                }
+                            });
+    }
     if (stats)
     {
         stats->latticePoints = latticePoints;
