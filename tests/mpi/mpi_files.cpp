@@ -260,15 +260,23 @@ TEST(MpiFiles, ACheckpointOfEveryRanksBlockReadsAsOne)
         H5Fclose(f);
     }
     MPI_Barrier(MPI_COMM_WORLD);
-    try
+    // Refused by the seal (rank 0 reads the bytes, every rank gets the verdict), then, sealed
+    // again, by the checksum of the block that holds the change.
+    for (std::string const expected : {"its bytes do not match its seal", "dataset 'mass' does not match its checksum"})
     {
-        readCheckpoint(many, ranks);
-        ADD_FAILURE() << "rank " << ranks.rank() << " read a damaged checkpoint";
-    }
-    catch (std::exception const& e)
-    {
-        EXPECT_NE(std::string(e.what()).find("dataset 'mass' does not match its checksum"), std::string::npos)
-            << e.what();
+        try
+        {
+            readCheckpoint(many, ranks);
+            ADD_FAILURE() << "rank " << ranks.rank() << " read a damaged checkpoint";
+        }
+        catch (std::exception const& e)
+        {
+            EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+        }
+        MPI_Barrier(MPI_COMM_WORLD);
+        if (ranks.root())
+            sealCheckpoint(many);
+        MPI_Barrier(MPI_COMM_WORLD);
     }
 }
 } // namespace
