@@ -79,14 +79,23 @@ std::vector<std::string> OutputManifest::removeAll()
 {
     std::error_code ignored;
     for (auto const& n : names_)
-        if (!fs::is_directory(path(n), ignored))
-            fs::remove(path(n), ignored);
+        for (std::string const& f : {n, n + ".tmp"}) // and its interrupted rewrite
+            if (!fs::is_directory(path(f), ignored))
+                fs::remove(path(f), ignored);
     names_.clear();
     fs::remove(path(fileName), ignored);
     std::vector<std::string> kept;
     if (fs::is_directory(folder_))
         for (auto const& e : fs::directory_iterator(folder_))
-            kept.push_back(e.path().filename().string());
+        {
+            std::string const n = e.path().filename().string();
+            // A frame or checkpoint write that was interrupted: a name only tlsph writes.
+            if (e.is_regular_file(ignored) &&
+                (stepInName(n, "particles_", ".h5.tmp") >= 0 || stepInName(n, "checkpoint_", ".h5.tmp") >= 0))
+                fs::remove(e.path(), ignored);
+            else
+                kept.push_back(n);
+        }
     std::sort(kept.begin(), kept.end());
     return kept;
 }

@@ -26,8 +26,9 @@ class OutputManifest
     void add(std::string const& name);
     // Deletes a listed file and its line.
     void remove(std::string const& name);
-    // Deletes every listed file and the list (--overwrite); returns the names of the folder's
-    // other entries, which stay, sorted.
+    // Deletes every listed file (and its ".tmp"), the list, and tlsph's interrupted frame and
+    // checkpoint writes (--overwrite); returns the names of the folder's other entries, which
+    // stay, sorted.
     std::vector<std::string> removeAll();
 
   private:

@@ -670,11 +670,13 @@ TEST(Restart, UsersFilesOfSimilarNamesSurviveRestartsInPlaceAndOverwrites)
     EXPECT_TRUE(listed.lists(tlsph::checkpointName(full.steps)));
     EXPECT_TRUE(listed.lists("summary.json"));
 
-    // --overwrite removes exactly what the manifest lists.
+    // --overwrite removes exactly what the manifest lists, and tlsph's own interrupted writes.
+    std::ofstream(out + "/checkpoint_000000999.h5.tmp") << "interrupted\n";
     auto const again = run(writeCase("bar_users_files_short", barCase(1.0e-6, 50)), out, "", -1, true);
     ASSERT_EQ(again.status, "finished");
     expectTheUsersFiles("--overwrite");
     EXPECT_FALSE(fs::exists(last)) << "the earlier run's newest checkpoint is stale";
+    EXPECT_FALSE(fs::exists(out + "/checkpoint_000000999.h5.tmp"));
     EXPECT_EQ(tlsph::latestCheckpoint(out), out + "/" + tlsph::checkpointName(again.steps));
 }
 
