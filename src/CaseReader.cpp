@@ -163,6 +163,13 @@ struct AliasBudget : YAML::EventHandler
     void OnAlias(YAML::Mark const& mark, YAML::anchor_t anchor) override
     {
         sawAlias = true;
+        for (auto const& o : open)
+            if (o.first == anchor) // inside the node it names: a cycle (the tree walks recursed for ever)
+            {
+                cycle = true;
+                where = mark;
+                throw Exceeded{};
+            }
         auto const it = sizes.find(anchor);
         add(mark, it == sizes.end() ? 1.0 : it->second);
     }
@@ -181,7 +188,7 @@ struct AliasBudget : YAML::EventHandler
     }
     void OnMapEnd() override { close(); }
 
-    bool exceeded = false, sawAlias = false;
+    bool exceeded = false, sawAlias = false, cycle = false;
     YAML::Mark where; // the value that passed the limit
     double total = 0.0;
 
@@ -268,6 +275,9 @@ CaseNode CaseNode::load(std::string const& file)
             }
             std::string const at = file + ":" + std::to_string(budget.where.line + 1) + ":" +
                                    std::to_string(budget.where.column + 1);
+            if (budget.cycle)
+                throw CaseError(at + ": YAML syntax error: found a YAML alias (*name) inside the node its anchor (&name) names, "
+                                     "expected an alias after the end of the node it repeats");
             if (budget.exceeded && budget.sawAlias)
                 throw CaseError(at + ": found YAML aliases (*name) that expand the case to more than 1e6 values, "
                                      "expected a case of at most 1e6 values with its aliases written out");
