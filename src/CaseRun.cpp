@@ -307,9 +307,9 @@ std::vector<std::string> listedCheckpoints(OutputManifest const& manifest)
 
 void pruneCheckpoints(OutputManifest& manifest, int keep)
 {
-    auto const files = listedCheckpoints(manifest);
-    for (std::size_t k = 0; k + std::size_t(keep) < files.size(); ++k)
-        manifest.remove(files[k]);
+    auto files = listedCheckpoints(manifest);
+    files.resize(files.size() > std::size_t(keep) ? files.size() - std::size_t(keep) : 0); // the oldest
+    manifest.remove(files);
 }
 
 // The solver built from the case's particles: a set-up error that a body's particles cause is
@@ -888,12 +888,14 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         {
             // Checkpoints after the restart step belong to the abandoned continuation: the rerun
             // writes them again (and the rotation must not keep them instead of the new ones).
+            std::vector<std::string> later;
             for (auto const& name : listedCheckpoints(manifest))
                 if (stepInName(name, "checkpoint_", ".h5") > solver.stepCount())
                 {
-                    manifest.remove(name);
+                    later.push_back(name);
                     say(log, "restart: removed " + manifest.path(name) + " (after the restart step)\n");
                 }
+            manifest.remove(later);
         }
         else
             for (auto const& f : prepareOutputDirectory(manifest, options.overwrite))

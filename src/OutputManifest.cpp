@@ -31,7 +31,7 @@ OutputManifest::OutputManifest(std::string folder) : folder_(std::move(folder))
     std::ifstream in(path(fileName));
     std::string line;
     while (std::getline(in, line))
-        if (plainName(line) && !lists(line))
+        if (plainName(line) && listed_.insert(line).second)
             names_.push_back(line);
 }
 
@@ -42,7 +42,7 @@ std::string OutputManifest::path(std::string const& name) const
 
 bool OutputManifest::lists(std::string const& name) const
 {
-    return std::find(names_.begin(), names_.end(), name) != names_.end();
+    return listed_.count(name) > 0;
 }
 
 void OutputManifest::add(std::string const& name)
@@ -61,17 +61,24 @@ void OutputManifest::add(std::string const& name)
     if (w != ssize_t(text.size()))
         throwIoError("append to", list, w < 0 ? err : ENOSPC);
     names_.push_back(name);
+    listed_.insert(name);
 }
 
-void OutputManifest::remove(std::string const& name)
+void OutputManifest::remove(std::vector<std::string> const& names)
 {
-    auto const it = std::find(names_.begin(), names_.end(), name);
-    if (it == names_.end())
-        return;
     std::error_code ignored;
-    if (!fs::is_directory(path(name), ignored))
-        fs::remove(path(name), ignored);
-    names_.erase(it);
+    std::size_t removed = 0;
+    for (auto const& name : names)
+        if (listed_.erase(name) > 0)
+        {
+            if (!fs::is_directory(path(name), ignored))
+                fs::remove(path(name), ignored);
+            ++removed;
+        }
+    if (removed == 0)
+        return;
+    names_.erase(std::remove_if(names_.begin(), names_.end(), [&](std::string const& n) { return !lists(n); }),
+                 names_.end());
     rewrite();
 }
 
@@ -83,6 +90,7 @@ std::vector<std::string> OutputManifest::removeAll()
             if (!fs::is_directory(path(f), ignored))
                 fs::remove(path(f), ignored);
     names_.clear();
+    listed_.clear();
     fs::remove(path(fileName), ignored);
     std::vector<std::string> kept;
     if (fs::is_directory(folder_))

@@ -5,6 +5,7 @@
 // `particles_my_notes.h5` or `checkpoint_final.h5` in the folder is neither removed nor indexed.
 // A lost line (a crash between a file and its line) leaves that file to the user: the safe side.
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 namespace tlsph
@@ -24,8 +25,9 @@ class OutputManifest
 
     // Lists a file tlsph has just completed (once; a rewritten file keeps its line).
     void add(std::string const& name);
-    // Deletes a listed file and its line.
-    void remove(std::string const& name);
+    // Deletes listed files and their lines (the list rewritten once: a restart in place may drop
+    // thousands of frames).
+    void remove(std::vector<std::string> const& names);
     // Deletes every listed file (and its ".tmp"), the list, and tlsph's interrupted frame and
     // checkpoint writes (--overwrite); returns the names of the folder's other entries, which
     // stay, sorted.
@@ -35,6 +37,8 @@ class OutputManifest
     void rewrite() const;
     std::string folder_;
     std::vector<std::string> names_;
+    std::unordered_set<std::string> listed_; // names_, for lists(): a frame a step adds one
+
 };
 
 // The step in a name that only tlsph produces: prefix, the step zero-padded to 9 digits (more

@@ -194,6 +194,7 @@ void ParticleOutput::adoptExisting(long step)
         if (stepInName(n, "particles_", ".h5") >= 0)
             names.push_back(n);
     std::sort(names.begin(), names.end());
+    std::vector<std::string> later; // written after the checkpoint (or damaged): the rerun writes them again
     for (auto const& n : names)
     {
         std::string const path = (fs::path(dir_) / n).string();
@@ -213,8 +214,9 @@ void ParticleOutput::adoptExisting(long step)
         if (s >= 0 && s <= step)
             frames_.push_back({s, t, n});
         else
-            manifest_.remove(n); // written after the checkpoint (or damaged): the rerun writes it again
+            later.push_back(n);
     }
+    manifest_.remove(later);
     writeIndex();
 }
 

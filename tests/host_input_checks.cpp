@@ -249,7 +249,7 @@ TEST(InputChecks, ABodyWhoseCorrectionIsSingularIsRefusedAtItsKey)
                                               "  - {name: strip, shape: box, min: [0.0, 0.0], max: [0.01, 0.001],\n"
                                               "     spacing: 0.001, material: steel_elastic}\n"
                                               "time: {end_time: 1.0e-6}\n");
-    for (std::string const what : {std::string("check "), "run --no-plot --output " + scratchDir() + "/strip_out "})
+    for (std::string const& what : {std::string("check "), "run --no-plot --output " + scratchDir() + "/strip_out "})
     {
         std::string out, err;
         EXPECT_EQ(command(what + file, out, err), 1) << what;
