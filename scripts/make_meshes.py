@@ -175,6 +175,9 @@ def main():
     a, b, c = flipped[3]
     flipped[3] = (a, c, b)                      # one triangle turned over
     write_stl_ascii(m("bad_flipped_triangle.stl"), flipped)
+    # Two overlapping cubes in one file, not joined by a Boolean union: each closed and consistent,
+    # the surface crossing itself where their faces meet (no two faces in one plane).
+    write_stl_ascii(m("bad_self_intersecting.stl"), cube() + cube((0.5, 0.3, 0.2), (1.5, 1.3, 1.2)))
     # A tetrahedron whose four corners lie in one plane: closed and consistently oriented, no volume.
     p0, p1, p2, p3 = (0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.25, 0.25, 0.0)
     write_stl_ascii(m("bad_flat.stl"), [(p0, p2, p1), (p0, p1, p3), (p1, p2, p3), (p2, p0, p3)])

@@ -2,6 +2,7 @@
 #include "NumberText.hpp"
 
 #include "MeshFill.hpp"
+#include "MeshSelfIntersection.hpp"
 
 #include <tlsph/Lattice.hpp>
 
@@ -344,6 +345,21 @@ TriangleMesh parseMesh(CaseNode const& n, std::string const& given, std::string 
     if (!(std::fabs(v) > 1e-9 * box))
         n.fail("file", fmt::format("'{}' enclosing a volume of {:.4g} (its bounding box: {:.4g})", given, v, box),
                "a surface that encloses a volume");
+    auto const crossing = meshSelfIntersection(m);
+    if (crossing.tooCostly)
+        n.fail("file",
+               fmt::format("'{}', whose {} triangles are of such uneven size that the check for a surface "
+                           "that crosses itself needs {:.3g} triangle tests (at most 1e9, about 5 s)",
+                           given, m.triangles.size(), crossing.work),
+               "a surface of triangles of more even size (remeshed, or with fewer long slivers)");
+    if (crossing.crossingPairs > 0)
+        n.fail("file",
+               fmt::format("'{}', whose surface crosses itself: {} pair(s) of triangles pierce each other, "
+                           "the first at ({:.6g}, {:.6g}, {:.6g}) (coordinates after scale/rotate/translate)",
+                           given, crossing.crossingPairs, crossing.first[0], crossing.first[1],
+                           crossing.first[2]),
+               "a surface that does not cross itself (overlapping parts joined by a Boolean union "
+               "before export)");
     return m;
 }
 

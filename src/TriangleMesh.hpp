@@ -20,7 +20,6 @@ struct TriangleMesh
 // Reads the file's triangles into one welded mesh; throws std::runtime_error with the reader's
 // reason when the file cannot be read or holds no triangles.
 TriangleMesh readTriangleMesh(std::string const& file);
-TriangleMesh readTriangleMesh(std::string const& file);
 
 // x' = R (scale x) + translate, R = Rz Ry Rx: rotations by rotateDegrees about x, then y, then z.
 struct MeshTransform

@@ -6,6 +6,7 @@
 #include "CaseRun.hpp"
 #include "HostRunHelpers.hpp"
 #include "MeshFill.hpp"
+#include "MeshSelfIntersection.hpp"
 #include "OutputHdf5.hpp"
 #include "TriangleMesh.hpp"
 
@@ -154,6 +155,52 @@ TEST(Mesh, BadMeshesAreNamedWithTheirDefect)
     EXPECT_EQ(tlsph::meshVolume(flat), 0.0);    // ... but no volume
     EXPECT_THROW(tlsph::readTriangleMesh(meshFile("bad_not_a_mesh.stl")), std::runtime_error);
     EXPECT_THROW(tlsph::readTriangleMesh(meshFile("no_such_file.stl")), std::runtime_error);
+}
+
+// Two overlapping cubes in one file, [0,1]^3 and [0.5,1.5]x[0.3,1.3]x[0.2,1.2]: each closed and
+// consistently oriented, so every edge check passes. Where they cross, the point lies on a face of
+// each cube; the surfaces that do not cross themselves (cube, sphere, torus, the Taylor bar's
+// 64-gon of long slivers) have no crossing.
+TEST(Mesh, OverlappingPartsInOneFileAreFoundWhereTheirFacesCross)
+{
+    auto const m = tlsph::readTriangleMesh(meshFile("bad_self_intersecting.stl"));
+    ASSERT_TRUE(tlsph::meshDefects(m).ok());
+    EXPECT_NEAR(tlsph::meshVolume(m), 2.0, 1e-12); // the parity fill would leave the overlap a hole
+    auto const x = tlsph::meshSelfIntersection(m);
+    ASSERT_FALSE(x.tooCostly);
+    EXPECT_GT(x.crossingPairs, 0);
+    auto onFace = [](std::array<double, 3> const& p, std::array<double, 3> const& lo,
+                     std::array<double, 3> const& hi)
+    {
+        bool inside = true, onPlane = false;
+        for (int d = 0; d < 3; ++d)
+        {
+            inside = inside && p[d] > lo[d] - 1e-12 && p[d] < hi[d] + 1e-12;
+            onPlane = onPlane || std::fabs(p[d] - lo[d]) < 1e-12 || std::fabs(p[d] - hi[d]) < 1e-12;
+        }
+        return inside && onPlane;
+    };
+    EXPECT_TRUE(onFace(x.first, {0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}));
+    EXPECT_TRUE(onFace(x.first, {0.5, 0.3, 0.2}, {1.5, 1.3, 1.2}));
+
+    // The same cubes apart (the second moved 1 to +x beyond the first's far face): no crossing.
+    auto apart = m;
+    for (std::size_t v = 8; v < apart.vertices.size(); ++v)
+        apart.vertices[v][0] += 1.0;
+    EXPECT_EQ(tlsph::meshSelfIntersection(apart).crossingPairs, 0);
+
+    for (std::string const f : {"cube.stl", "sphere_m.stl", "torus.obj"})
+    {
+        SCOPED_TRACE(f);
+        auto const clean = tlsph::meshSelfIntersection(tlsph::readTriangleMesh(meshFile(f)));
+        EXPECT_FALSE(clean.tooCostly);
+        EXPECT_EQ(clean.crossingPairs, 0);
+    }
+    auto const bar = tlsph::meshSelfIntersection(tlsph::readTriangleMesh(
+        std::string(TLSPH_SOURCE_DIR) + "/cases/taylor_bar/taylor_bar_cylinder_mm.stl"));
+    EXPECT_EQ(bar.crossingPairs, 0);
+    // A work budget below what any grid needs: refused as too costly, never half checked.
+    EXPECT_TRUE(tlsph::meshSelfIntersection(m, 10.0).tooCostly);
 }
 
 // The Taylor bar from its STL (cases/taylor_bar/taylor_bar_mesh.yaml) against the same bar as

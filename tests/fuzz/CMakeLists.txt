@@ -18,7 +18,7 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 
 get_filename_component(TOP ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 set(READERS AtomicFile CaseModel CaseParticles CaseReader Checkpoint Correction Decomposition Material
-    MaterialLibrary MemoryLimit MeshFill MeshFormats NumberText OutputHdf5 OutputManifest RunRanks
+    MaterialLibrary MemoryLimit MeshFill MeshFormats MeshSelfIntersection NumberText OutputHdf5 OutputManifest RunRanks
     SmoothingKernel TriangleMesh)
 list(TRANSFORM READERS PREPEND ${TOP}/src/)
 list(TRANSFORM READERS APPEND .cpp)
