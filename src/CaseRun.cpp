@@ -63,7 +63,10 @@ std::vector<std::string> prepareOutputDirectory(OutputManifest& manifest, bool o
     std::vector<std::string> kept;
     if (fs::exists(manifest.folder()))
         kept = manifest.removeAll();
-    fs::create_directories(manifest.folder());
+    std::error_code ec;
+    fs::create_directories(manifest.folder(), ec);
+    if (ec)
+        throw IoError("could not create the output folder '" + manifest.folder() + "': " + ec.message());
     return kept;
 }
 

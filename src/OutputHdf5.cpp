@@ -2,9 +2,14 @@
 
 #include <hdf5.h>
 
+#include <sys/resource.h>
+#include <sys/statvfs.h>
+
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
+#include <string>
 
 namespace tlsph
 {
@@ -59,6 +64,28 @@ std::string systemReason(int err)
     if (found.empty() && err != 0)
         found = std::strerror(err);
     return found.empty() ? "" : " (" + found + ")";
+}
+
+// Where a failed write left no reason (MPI-IO reports a short write without errno, and on the
+// ranks whose part was written there is none): the disk holding the file nearly full, or the
+// file at the process's file-size limit; else nothing.
+std::string diskReason(std::string const& path)
+{
+    namespace fs = std::filesystem;
+    std::string const folder = fs::path(path).parent_path().empty() ? "." : fs::path(path).parent_path().string();
+    struct statvfs disk{};
+    if (statvfs(folder.c_str(), &disk) == 0 && double(disk.f_bavail) * double(disk.f_frsize) < 1048576.0)
+        return " (" + std::string(std::strerror(ENOSPC)) + ": " +
+               std::to_string((unsigned long long)disk.f_bavail * disk.f_frsize) + " bytes free on the disk of '" +
+               folder + "')";
+    struct rlimit limit{};
+    std::error_code ec;
+    auto const size = fs::file_size(path, ec);
+    if (getrlimit(RLIMIT_FSIZE, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY && !ec &&
+        size + 1048576u >= limit.rlim_cur)
+        return " (" + std::string(std::strerror(EFBIG)) + ": the file-size limit is " +
+               std::to_string((unsigned long long)limit.rlim_cur) + " bytes)";
+    return "";
 }
 
 template <class T>
@@ -209,7 +236,7 @@ void writeData(hid_t file, FileComm comm, std::string const& path, std::string c
     status = agreed(status, comm);
     H5Sclose(space);
     if (status < 0)
-        fail(path, "could not write dataset '" + name + "'" + reason);
+        fail(path, "could not write dataset '" + name + "'" + (reason.empty() ? diskReason(path) : reason));
 }
 
 template <class T>
@@ -355,7 +382,7 @@ void Hdf5File::close()
         reason = systemReason(errno);
     id_ = -1;
     if (f < 0 || c < 0)
-        fail(path_, "could not flush and close the file" + reason);
+        fail(path_, "could not flush and close the file" + (reason.empty() ? diskReason(path_) : reason));
 }
 
 namespace

@@ -849,6 +849,50 @@ TEST(Restart, ACheckpointOnAFullDiskEndsWithExitOneTheReasonAndASummary)
     EXPECT_EQ(std::system(("umount " + disk).c_str()), 0);
 }
 
+#ifdef TLSPH_MPIEXEC
+TEST(Restart, UnderMpirunACheckpointOnAFullDiskEndsWithExitOneAndTheReason)
+{
+    // MPI-IO reports the short write with no errno: the reason is the disk's free space.
+    auto const disk = scratch("full_tmpfs_mpi");
+    fs::create_directories(disk);
+    if (std::system(("mount -t tmpfs -o size=1m tmpfs " + disk + " 2> /dev/null").c_str()) != 0)
+        GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
+    auto const file = writeCase("plate_full_mpi", plateWithBigCheckpoints());
+    std::string const out = disk + "/out";
+    std::string err;
+    int const rc = command("run " + file + " --no-plot --threads 1 --output " + out, err,
+                           "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 "
+                           "OMP_NUM_THREADS=1 " + std::string(TLSPH_MPIEXEC) + " -n 2 ");
+    EXPECT_NE(rc, 0) << err; // mpirun reports a rank's exit 1 as 1
+    EXPECT_NE(err.find("could not write checkpoint '" + out + "/checkpoint_000000020.h5'"), std::string::npos) << err;
+    EXPECT_NE(err.find("(No space left on device: "), std::string::npos) << err;
+    std::string const summary = slurp(out + "/summary.json");
+    EXPECT_NE(summary.find("\"status\": \"write_failed\""), std::string::npos) << summary;
+    EXPECT_EQ(std::system(("umount " + disk).c_str()), 0);
+}
+#endif
+
+TEST(Restart, AnOutputFolderOnAReadOnlyDiskIsRefusedWithThePathAndTheReason)
+{
+    // A read-only tmpfs (permission bits do not stop root; a read-only mount does): an existing
+    // empty folder on it, and a folder the run would create there.
+    auto const disk = scratch("readonly_tmpfs");
+    fs::create_directories(disk);
+    if (std::system(("mount -t tmpfs -o size=1m tmpfs " + disk + " 2> /dev/null").c_str()) != 0)
+        GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
+    fs::create_directories(disk + "/out");
+    ASSERT_EQ(std::system(("mount -o remount,ro " + disk).c_str()), 0);
+    auto const file = writeCase("bar_readonly", barCase(1.0e-6, 0));
+    std::string err;
+    EXPECT_EQ(command("run " + file + " --no-plot --threads 1 --output " + disk + "/out", err), 1) << err;
+    EXPECT_NE(err.find("'" + disk + "/out/"), std::string::npos) << err;
+    EXPECT_NE(err.find("Read-only file system"), std::string::npos) << err;
+    EXPECT_EQ(command("run " + file + " --no-plot --threads 1 --output " + disk + "/new", err), 1) << err;
+    EXPECT_NE(err.find("could not create the output folder '" + disk + "/new': Read-only file system"),
+              std::string::npos) << err;
+    EXPECT_EQ(std::system(("umount " + disk).c_str()), 0);
+}
+
 TEST(Restart, AZeroTimeStepAtTheStartIsAnErrorBeforeAnyOutput)
 {
     // Issue 13: a density of 1e-300 passed `check` with a time step of 0 s, and `run` never
