@@ -61,11 +61,18 @@ for c in "$scratch"/*/*.yaml; do
     mv "$c.short" "$c"
   fi
   t0=$SECONDS
-  "$exe" run "$c" --no-plot --threads 1 --output "$run" >"$run.log" 2>&1 || { cat "$run.log"; die "$name failed"; }
+  rc=0
+  "$exe" run "$c" --no-plot --threads 1 --output "$run" >"$run.log" 2>&1 || rc=$?
+  if [ -n "$dt" ] && [ ! -f "$run/summary.json" ] || [ -z "$dt" ] && [ $rc != 0 ]; then
+    cat "$run.log"; die "$name ended with exit $rc"
+  fi
   if [ -n "$dt" ]; then
-    cp "$(ls "$run"/checkpoint_*.h5 | sort | tail -n 1)" "$out/$name.h5"
+    # A case that stops by design (the difference form goes unstable) keeps its exit and message.
+    [ $rc = 0 ] || { echo "exit $rc"; grep '^tlsph: error:' "$run.log"; } >"$out/$name.exit"
+    last=$(ls "$run"/checkpoint_*.h5 2>/dev/null | sort | tail -n 1 || true)
+    [ -z "$last" ] || cp "$last" "$out/$name.h5"
     cp "$run/timeseries.csv" "$out/$name.timeseries.csv"
-    echo "[fingerprint] $name: $steps steps of $dt s to t = $end s in $((SECONDS - t0)) s"
+    echo "[fingerprint] $name: $steps steps of $dt s to t = $end s in $((SECONDS - t0)) s$([ $rc = 0 ] || echo ", exit $rc")"
   else
     for f in "$run"/*.csv; do cp "$f" "$out/$name.$(basename "$f")"; done
     echo "[fingerprint] $name: its CSV files in $((SECONDS - t0)) s"
