@@ -9,7 +9,7 @@
 
 #include <tlsph/BodyModel.hpp>
 #include <tlsph/ParticleBuilder.hpp>
-#include <tlsph/Solver.hpp>
+#include <tlsph/SolverSettings.hpp>
 #include <tlsph/materials/MaterialParameters.hpp>
 
 #include <array>

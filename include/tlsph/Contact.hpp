@@ -42,6 +42,7 @@
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/NeighborList.hpp>
 #include <tlsph/ParticleSet.hpp>
+#include <tlsph/SolverSettings.hpp>
 
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
@@ -57,15 +58,6 @@
 
 namespace tlsph
 {
-struct ContactSettings
-{
-    std::vector<std::pair<int, int>> pairs; // body pairs in contact (order does not matter)
-    bool all = false;                       // every pair of distinct bodies
-    double friction = 0.0;                  // Coulomb coefficient mu
-    double stiffnessScale = 1.0;            // s in k = s M d_c^(dim-2)
-    double skin = -1.0; // [m] Verlet skin; 0: search every step; < 0: d_c,min / 4
-    bool enabled() const { return all || !pairs.empty(); }
-};
 
 // One pair's penalty law: what the force kernel evaluates (copyable, device-callable).
 struct PenaltyContactLaw

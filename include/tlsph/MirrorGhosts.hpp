@@ -15,6 +15,7 @@
 // One plane per axis is supported per particle: a particle within a kernel radius of two
 // parallel planes (a body thinner than two radii between them) is an error.
 #include <tlsph/ParticleSet.hpp>
+#include <tlsph/SolverSettings.hpp>
 
 #include <cmath>
 #include <stdexcept>
@@ -23,11 +24,6 @@
 
 namespace tlsph
 {
-struct SymmetryPlane
-{
-    int axis = 0;          // 0, 1, 2: the plane's normal is x, y or z
-    double position = 0.0; // [m] the plane is X_axis = position
-};
 
 template <class MemorySpace>
 struct MirrorGhosts

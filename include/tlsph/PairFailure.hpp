@@ -81,6 +81,7 @@
 // (small, measured) energy its loss may cost is counted in D as it is.
 // Breaks by detachment and by failed particles are not gated (their phi falls at once).
 #include <tlsph/KokkosCompat.hpp>
+#include <tlsph/SolverSettings.hpp>
 #include <tlsph/Types.hpp>
 
 #include <cmath>
@@ -209,17 +210,6 @@ inline double softenedCriticalStretch(double brittle, double onset)
     return brittle / std::sqrt(onset);
 }
 
-// A pre-crack: the straight cut from `from` to `to` (reference x, y) in one body; in 3D the cut
-// is the plane through that segment parallel to z (a notch through the thickness). Every
-// reference pair of that body whose segment X_I X_J crosses the cut (in 3D: whose projection on
-// the x-y plane crosses the segment) is broken before the first step (a notch of zero width:
-// both faces keep their material).
-struct PreCrack
-{
-    int body = 0;
-    double from[2] = {0.0, 0.0};
-    double to[2] = {0.0, 0.0};
-};
 
 // Whether the pair segment a-b crosses the cut c-d (2D, x and y): a and b lie on opposite sides
 // of the cut's line and a-b passes within the cut's extent (its ends included). A point exactly on

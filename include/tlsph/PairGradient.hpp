@@ -18,18 +18,13 @@
 #include <tlsph/Correction.hpp>
 #include <tlsph/CorrectedGradient.hpp>
 #include <tlsph/SmoothingKernel.hpp>
+#include <tlsph/SolverSettings.hpp>
 #include <tlsph/step/DenseRows.hpp>
 
 #include <Kokkos_Core.hpp>
 
 namespace tlsph
 {
-enum class PairGradientSource
-{
-    Automatic, // stored where the step runs on the host, recomputed on a GPU (perf/README.md)
-    Recomputed,
-    Stored
-};
 
 // The reference kernel of a row: what its pairs' W and gradW need.
 template <int Dim>

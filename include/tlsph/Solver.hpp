@@ -29,6 +29,7 @@
 #include <tlsph/ParticleSet.hpp>
 #include <tlsph/SmallMatrix.hpp>
 #include <tlsph/SolverRanks.hpp>
+#include <tlsph/SolverSettings.hpp>
 #include <tlsph/SolverState.hpp>
 #include <tlsph/StepStatus.hpp>
 #include <tlsph/step/Axisymmetric.hpp>
@@ -41,50 +42,6 @@
 
 namespace tlsph
 {
-struct SolverSettings
-{
-    int dim = 3;
-    double cfl = 0.3;
-    double dtFloor = 0.0;      // stop when the step falls below this [s] (0: 1e-6 of the first)
-    double rampTime = 0.0;     // prescribed velocities ramp linearly over this time [s]
-    double bodyForce[3] = {0.0, 0.0, 0.0}; // acceleration [m/s^2], e.g. gravity
-    double fixedDt = 0.0;      // > 0: use this step instead of the CFL step (tests)
-    ContactSettings contact;   // contact between bodies (tlsph/Contact.hpp); off by default
-    // Symmetry planes by mirror ghosts (tlsph/MirrorGhosts.hpp); total Lagrangian bodies only.
-    std::vector<SymmetryPlane> symmetryPlanes;
-    // 2D only: the bodies are solids of revolution about the axis x = 0, (x, y) = (r, z), with
-    // masses per radian (tlsph/step/Axisymmetric.hpp); the axis becomes a mirror plane (added by
-    // the solver: no plane normal to x may be given), every particle must lie at x > 0.
-    bool axisymmetric = false;
-    // Cuts whose crossing reference pairs are broken before the first step (2D; total Lagrangian).
-    std::vector<PreCrack> preCracks;
-    // How the total Lagrangian loops get the kernel of g_IJ (tlsph/PairGradient.hpp). Automatic:
-    // its slope stored per pair on the host (8 bytes a pair; measured 2.3-2.9x faster per step than
-    // recomputing it on a CPU), recomputed on a GPU (the index alone per pair: compute is cheaper
-    // than bandwidth there).
-    PairGradientSource pairGradient = PairGradientSource::Automatic;
-    // The reference list's layout (tlsph/NeighborList.hpp, PairRows): rows in slices of this
-    // many (1: compressed rows). 0: automatic, 1 on the host (a thread walks a row; the CSR
-    // layout streams it), 32 on a GPU (a warp reads its rows' k-th pairs in one transaction).
-    int pairSliceWidth = 0;
-    // The kinematics' and the variational force's pair sums on 4-wide vectors over the components
-    // on the host (3D, stored kernel, compressed rows: tlsph/step/PackedPairSums.hpp). The same
-    // sums to round-off; false gives the portable scalar loops, whose runs match the sliced
-    // layout's bit for bit.
-    bool packedPairSums = true;
-    // Fenced timings of each phase in timers() (off: the step never waits for a phase).
-    bool timePhases = false;
-};
-
-// The mirror planes of a problem: its symmetry planes, and the axis x = 0 of an axisymmetric one.
-inline std::vector<SymmetryPlane> mirrorPlanes(SolverSettings const& s)
-{
-    std::vector<SymmetryPlane> planes = s.symmetryPlanes;
-    if (s.axisymmetric)
-        planes.push_back({0, 0.0});
-    return planes;
-}
-
 struct EnergyBalance
 {
     double kinetic = 0.0;
