@@ -91,7 +91,7 @@ double triadBandwidth(long n)
 // counter (at most about half a second: threads that share one CPU hand over at the scheduler's
 // pace). Cores that share a cache answer in about 100 ns, cores on two dies in 300 ns or more; on
 // a virtual machine whose vCPUs move between such placements this tells which one a run got
-// (perf/README.md). Negative where there is no second host thread or CPU.
+// (perf/LOG.md). Negative where there is no second host thread or CPU.
 double coreRoundTripNs()
 {
 #if defined(KOKKOS_ENABLE_OPENMP)
@@ -299,7 +299,7 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     double const dx = 1e-3;
     // --repeat R: the same S steps from the same start R times, each on a solver set up anew;
     // the CSV line takes the fastest pass (a shared or virtual machine's runs can spread by several
-    // percent: perf/README.md), the line after it lists them all.
+    // percent: perf/LOG.md), the line after it lists them all.
     std::unique_ptr<tlsph::Solver<MemSpace>> built;
     std::vector<double> passes;
     for (int pass = 0; pass < repeat; ++pass)
@@ -386,7 +386,7 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     }
 
     double const mem = solver.allocatedBytes(); // every view the solver holds
-    // Streaming traffic model per step (perf/README.md, "A model of the step on a GPU"): per pair
+    // Streaming traffic model per step (perf/LOG.md, "A model of the step on a GPU"): per pair
     // the index twice (8 B), and with stored kernels the slope s_IJ in kinematics and force (16 B;
     // + 8 B hourglass weight); per particle ~1.37 kB of its own fields read and written over the
     // three kernels. Gathered neighbour fields are assumed cached.

@@ -43,6 +43,8 @@
 #include <tlsph/NeighborList.hpp>
 #include <tlsph/ParticleSet.hpp>
 #include <tlsph/SolverSettings.hpp>
+#include <tlsph/SolverState.hpp>
+#include <tlsph/solver/StateRows.hpp>
 
 #include <Kokkos_Core.hpp>
 #include <Kokkos_Timer.hpp>
@@ -172,14 +174,43 @@ class Contact
     // How often the search had to grow its storage (after the first searches: never).
     long searchAllocations() const { return searchBuffers_.allocations; }
 
-    // Restart (tlsph/SolverState.hpp): the per-particle state views (owned rows; the search
-    // positions also hold the ghost rows), filled by the caller, then restoreSearch rebuilds the
-    // candidate list at the saved search positions, as the interrupted run had it.
+    // The contact's part of the checkpoint (tlsph/SolverState.hpp): the last force, penalty
+    // potential and spring stiffness sum per particle (the next step's contact limit), the
+    // positions at the last search (the skin test, and the list rebuilt from them) and the
+    // friction work, of the owned rows `order`, and whether a search was made. The friction
+    // total is this rank's: the caller sums it over the ranks.
+    static std::vector<std::string> fieldNames()
+    {
+        return {"contact_force", "contact_potential", "contact_spring_sum", "contact_search_position",
+                "contact_friction_work"};
+    }
+    void save(SolverState& s, std::vector<LocalIndex> const& order) const
+    {
+        s.fields.push_back(Impl::gatherInGidOrder("contact_force", force_, order));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_potential", potential_, order));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_spring_sum", omega2_, order));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_search_position", xSearch_, order));
+        s.fields.push_back(Impl::gatherInGidOrder("contact_friction_work", frictionWork_, order));
+        s.contactSearched = built_;
+        s.frictionWork = frictionWork();
+    }
+    // Restart: the first `owned` rows of the fields save() wrote (field(name) finds one; gid
+    // holds the rows' global ids on the host). Then the caller fills the search positions' halo
+    // and ghost rows and calls restoreSearch, which rebuilds the candidate list at the saved
+    // search positions, as the interrupted run had it.
+    template <class FindField, class GidHost>
+    void restoreFields(FindField const& field, GidHost const& gid, Impl::SavedRows const& saved, std::size_t owned)
+    {
+        Impl::scatterFromGidOrder(field("contact_force"), force_, gid, saved, owned);
+        Impl::scatterFromGidOrder(field("contact_potential"), potential_, gid, saved, owned);
+        Impl::scatterFromGidOrder(field("contact_spring_sum"), omega2_, gid, saved, owned);
+        Impl::scatterFromGidOrder(field("contact_search_position"), xSearch_, gid, saved, owned);
+        Impl::scatterFromGidOrder(field("contact_friction_work"), frictionWork_, gid, saved, owned);
+    }
+    // The positions at the last search (owned, halo and ghost rows) and the spring stiffness sum
+    // per particle, which the step's kernels read.
     typename Views<MemorySpace>::Vector searchPositions() const { return xSearch_; }
-    Kokkos::View<double*, MemorySpace> potentials() const { return potential_; }
     Kokkos::View<double*, MemorySpace> springSums() const { return omega2_; }
-    Kokkos::View<double*, MemorySpace> frictionWorks() const { return frictionWork_; }
-    bool searched() const { return built_; }
     void restoreSearch(Particles const& p, bool searched);
 
     // Public for CUDA lambdas; not part of the user interface.

@@ -49,7 +49,7 @@ struct CorrectedGradient
 };
 
 // How the moment matrix is inverted: the closed-form adjugate (default: measured faster, see
-// perf/README.md) or Kokkos Kernels' batched serial LU (KokkosBatched), kept as an independent
+// perf/LOG.md) or Kokkos Kernels' batched serial LU (KokkosBatched), kept as an independent
 // implementation and test oracle.
 enum class InverseMethod
 {

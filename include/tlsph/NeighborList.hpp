@@ -149,7 +149,7 @@ struct NeighborSearchBuffers
     Kokkos::View<int*, MemorySpace> cellOf, counts, cellOffsets;
     Kokkos::View<LocalIndex*, MemorySpace> sorted, indices;
     Kokkos::View<PairIndex*, MemorySpace> offsets;
-    long allocations = 0; // how often an array had to grow (perf/README.md counts them)
+    long allocations = 0; // how often an array had to grow (perf/LOG.md counts them)
 
     // n elements of `buffer` (grown first if it is shorter), as a View of the same type.
     template <class View>

@@ -13,7 +13,7 @@
 //                       control): no kernel evaluation, and the recomputed source's result to
 //                       round-off.
 //
-// perf/README.md measures the two (and the g_IJ, g_JI vectors stored per pair before, 48 bytes a
+// perf/LOG.md measures the two (and the g_IJ, g_JI vectors stored per pair before, 48 bytes a
 // pair); tests/tstSolverPatch.hpp runs the patch tests with each and compares them.
 #include <tlsph/Correction.hpp>
 #include <tlsph/CorrectedGradient.hpp>

@@ -34,6 +34,7 @@
 #include <tlsph/StepStatus.hpp>
 #include <tlsph/step/Axisymmetric.hpp>
 #include <tlsph/step/StepFlags.hpp>
+#include <tlsph/solver/WorkAccounts.hpp>
 
 #include <Kokkos_Core.hpp>
 
@@ -288,8 +289,7 @@ class Solver
     StepFlags<MemorySpace> flags_;
     mutable int timeStepParticle_ = -1; // the particle that set the last CFL step
     CorrectedGradient<device_type> grad_; // rows sized for the ghosts too (mirrors of their sources)
-    typename Views<MemorySpace>::Vector hourglassForce_; // last hourglass force, for the work
-    Kokkos::View<double*, MemorySpace> hourglassWork_, externalWork_; // per particle, accumulated
+    WorkAccounts<MemorySpace> works_; // hourglass and external work per particle, the last hourglass force
     Kokkos::View<double*, MemorySpace> stepLimit_; // per owned particle, the force-kick's next limit
     Kokkos::View<double*, MemorySpace> radius_;
     Kokkos::View<double*, MemorySpace> currentVolume_; // updated Lagrangian: m / rho at the last list build

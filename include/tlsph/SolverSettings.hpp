@@ -40,7 +40,7 @@ struct ContactSettings
 // Where the total Lagrangian loops get the kernel slope of each pair (tlsph/PairGradient.hpp).
 enum class PairGradientSource
 {
-    Automatic, // stored where the step runs on the host, recomputed on a GPU (perf/README.md)
+    Automatic, // stored where the step runs on the host, recomputed on a GPU (perf/LOG.md)
     Recomputed,
     Stored
 };

@@ -6,7 +6,7 @@
 //   (the order particles are stored in: tlsph/ParticleBuilder.hpp). On a lattice it is the
 //   lattice's own order: a row's neighbours lie on a few x-lines, each of which the pair loop
 //   reads as one forward stream that the hardware prefetcher follows; the Morton curve breaks
-//   those streams every few particles (perf/README.md: the step 10 % faster than in Morton order
+//   those streams every few particles (perf/LOG.md: the step 10 % faster than in Morton order
 //   at 64,000 particles, 12 % at 512,000, 2 threads).
 #include <algorithm>
 #include <array>

@@ -17,7 +17,7 @@ double Solver<MemorySpace>::allocatedBytes() const
              b(hourglassWeight_);
     total += b(grad_.g) + b(grad_.w) + b(grad_.shepard) + b(grad_.gradShepard) + b(grad_.B) + b(grad_.status);
     total += b(rowA_) + b(rowC_) + b(stressQ_) + b(stressR_) + b(neighbourBlocks_) + b(gradientOptions_) + b(bodies_);
-    total += b(hourglassForce_) + b(hourglassWork_) + b(externalWork_) + b(stepLimit_) + b(radius_) + b(rowLostPair_);
+    total += works_.allocatedBytes() + b(stepLimit_) + b(radius_) + b(rowLostPair_);
     total += b(flags_.values) + b(brokenCount_) + b(pairIntegrity_) + b(pairIntegrityChange_) + b(fractureWork_) +
              b(rowIntegrityChanged_);
     total += b(ghosts_.source) + b(ghosts_.reflection) + b(ghosts_.centre) + b(ghosts_.ghostOf);
@@ -27,13 +27,7 @@ double Solver<MemorySpace>::allocatedBytes() const
 template <class MemorySpace>
 SolverCounters Solver<MemorySpace>::counters() const
 {
-    auto hg = hourglassWork_;
-    auto ext = externalWork_;
-    auto works = sum2_(
-        "tlsph::Solver::works", p_.numOwned, KOKKOS_LAMBDA(long i, double* s) {
-            s[0] += hg(i);
-            s[1] += ext(i);
-        });
+    auto works = works_.sums(sum2_, p_.numOwned);
     ranks_.sum(works.data(), 2);
     // The limiting particle is a local index: on many ranks it is not one a checkpoint can keep.
     return {time_, dt_, firstDt_, step_, works[0], works[1], dtNextValid_ ? dtNext_ : 0.0,

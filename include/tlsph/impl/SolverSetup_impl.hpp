@@ -163,9 +163,7 @@ void Solver<MemorySpace>::setup()
         "tlsph::Solver::setup::radius", Kokkos::RangePolicy<execution_space>(space, 0, nt),
         KOKKOS_LAMBDA(int i) { radius(i) = 2.0 * h(i); });
 
-    hourglassForce_ = typename Views<MemorySpace>::Vector("tlsph::Solver::hourglassForce", n);
-    hourglassWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::hourglassWork", n);
-    externalWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::externalWork", n);
+    works_ = WorkAccounts<MemorySpace>(n);
     stepLimit_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::stepLimit", n);
     flags_ = StepFlags<MemorySpace>("tlsph::Solver::flags");
     brokenCount_ = Kokkos::View<long[1], MemorySpace>("tlsph::Solver::brokenCount");

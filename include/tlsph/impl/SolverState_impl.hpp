@@ -2,6 +2,7 @@
 // tlsph::Solver::state and restoreState (included by tlsph/Solver.hpp): the solver's own state
 // for checkpoints, gathered on the host in global-id order.
 #include <tlsph/Solver.hpp>
+#include <tlsph/solver/StateRows.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -12,78 +13,6 @@
 
 namespace tlsph
 {
-namespace Impl
-{
-template <class View>
-constexpr int componentsOf(View const& v)
-{
-    if constexpr (int(View::rank) == 1)
-        return 1;
-    else
-        return int(v.extent(1));
-}
-
-// The rows `order` of a rank-1 or rank-2 view, on the host, in that order.
-template <class View>
-SolverState::Field gatherInGidOrder(std::string const& name, View const& v, std::vector<LocalIndex> const& order)
-{
-    auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-    SolverState::Field f;
-    f.name = name;
-    f.components = componentsOf(v);
-    f.values.resize(order.size() * std::size_t(f.components));
-    for (std::size_t r = 0; r < order.size(); ++r)
-    {
-        std::size_t const row = r * std::size_t(f.components);
-        if constexpr (int(View::rank) == 1)
-            f.values[row] = m(order[r]);
-        else
-            for (int c = 0; c < f.components; ++c)
-                f.values[row + std::size_t(c)] = m(order[r], c);
-    }
-    return f;
-}
-
-// The rows of a saved state: row r holds the particle with global id gid[r] (ascending).
-struct SavedRows
-{
-    std::vector<long> const& gid;
-    std::size_t size() const { return gid.size(); }
-    std::size_t operator()(long g) const
-    {
-        auto const it = std::lower_bound(gid.begin(), gid.end(), g);
-        if (it == gid.end() || *it != g)
-            throw std::runtime_error("the saved state has no row for particle " + std::to_string(g));
-        return std::size_t(it - gid.begin());
-    }
-};
-
-// The inverse: fills the first `rows` rows of v from f, which holds the rows `saved` (rows past
-// `rows` keep their contents).
-template <class View, class GidHost>
-void scatterFromGidOrder(SolverState::Field const& f, View const& v, GidHost const& gid, SavedRows const& saved,
-                         std::size_t rows)
-{
-    std::size_t const n = saved.size();
-    int const comps = componentsOf(v);
-    if (f.components != comps || f.values.size() != n * std::size_t(comps))
-        throw std::runtime_error("solver field '" + f.name + "' holds " +
-                                 std::to_string(f.values.size()) + " values in rows of " +
-                                 std::to_string(f.components) + ", this case needs " +
-                                 std::to_string(n) + " rows of " + std::to_string(comps));
-    auto m = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), v);
-    for (std::size_t k = 0; k < rows; ++k)
-    {
-        std::size_t const row = saved(long(gid(k))) * std::size_t(comps);
-        if constexpr (int(View::rank) == 1)
-            m(k) = f.values[row];
-        else
-            for (int c = 0; c < comps; ++c)
-                m(k, c) = f.values[row + std::size_t(c)];
-    }
-    Kokkos::deep_copy(v, m);
-}
-} // namespace Impl
 
 template <class MemorySpace>
 SolverState Solver<MemorySpace>::state() const
@@ -99,19 +28,10 @@ SolverState Solver<MemorySpace>::state() const
     SolverState s;
     for (LocalIndex k : order)
         s.gid.push_back(long(gid(k)));
-    s.fields.push_back(Impl::gatherInGidOrder("hourglass_force", hourglassForce_, order));
-    s.fields.push_back(Impl::gatherInGidOrder("hourglass_work", hourglassWork_, order));
-    s.fields.push_back(Impl::gatherInGidOrder("external_work", externalWork_, order));
+    works_.save(s, order);
     if (contact_.active())
     {
-        s.fields.push_back(Impl::gatherInGidOrder("contact_force", contact_.forces(), order));
-        s.fields.push_back(Impl::gatherInGidOrder("contact_potential", contact_.potentials(), order));
-        s.fields.push_back(Impl::gatherInGidOrder("contact_spring_sum", contact_.springSums(), order));
-        s.fields.push_back(
-            Impl::gatherInGidOrder("contact_search_position", contact_.searchPositions(), order));
-        s.fields.push_back(Impl::gatherInGidOrder("contact_friction_work", contact_.frictionWorks(), order));
-        s.contactSearched = contact_.searched();
-        s.frictionWork = contact_.frictionWork();
+        contact_.save(s, order);
         ranks_.sum(&s.frictionWork, 1); // every rank's (the same on every rank)
     }
     if (anyCohesive_)
@@ -177,10 +97,12 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                                                      : problem);
     };
     auto gid = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.gid);
-    std::vector<std::string> expected = {"hourglass_force", "hourglass_work", "external_work"};
+    std::vector<std::string> expected = WorkAccounts<MemorySpace>::fieldNames();
     if (contact_.active())
-        expected.insert(expected.end(), {"contact_force", "contact_potential", "contact_spring_sum",
-                                         "contact_search_position", "contact_friction_work"});
+    {
+        auto const names = Contact<MemorySpace>::fieldNames();
+        expected.insert(expected.end(), names.begin(), names.end());
+    }
     if (anyCohesive_)
         expected.push_back("fracture_work");
     auto field = [&](std::string const& name) -> SolverState::Field const&
@@ -203,9 +125,7 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
     onThisRank(
         [&]
         {
-            Impl::scatterFromGidOrder(field("hourglass_force"), hourglassForce_, gid, savedRows, owned);
-            Impl::scatterFromGidOrder(field("hourglass_work"), hourglassWork_, gid, savedRows, owned);
-            Impl::scatterFromGidOrder(field("external_work"), externalWork_, gid, savedRows, owned);
+            works_.restore(field, gid, savedRows, owned);
             if (anyCohesive_)
                 Impl::scatterFromGidOrder(field("fracture_work"), fractureWork_, gid, savedRows, owned);
         });
@@ -216,29 +136,12 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         // Equal to rounding, not to the bit: a run on another number of ranks summed them in
         // another order (the file's checksums catch damage).
         SolverCounters const c = counters();
-        auto differ = [&](double a, double b)
-        { return std::fabs(a - b) > 1e-12 * std::max({std::fabs(a), std::fabs(b), 1e-300}); };
-        if (differ(c.hourglassWork, restoredCounters_.hourglassWork) ||
-            differ(c.externalWork, restoredCounters_.externalWork))
-            throw std::runtime_error("the saved works (hourglass " + std::to_string(restoredCounters_.hourglassWork) +
-                                     " J, external " + std::to_string(restoredCounters_.externalWork) +
-                                     " J) are not the sums of the saved per-particle works (" +
-                                     std::to_string(c.hourglassWork) + " J, " + std::to_string(c.externalWork) +
-                                     " J)");
+        WorkAccounts<MemorySpace>::checkTotals({c.hourglassWork, c.externalWork}, restoredCounters_.hourglassWork,
+                                               restoredCounters_.externalWork);
     }
     if (contact_.active())
     {
-        onThisRank(
-            [&]
-            {
-                Impl::scatterFromGidOrder(field("contact_force"), contact_.forces(), gid, savedRows, owned);
-                Impl::scatterFromGidOrder(field("contact_potential"), contact_.potentials(), gid, savedRows, owned);
-                Impl::scatterFromGidOrder(field("contact_spring_sum"), contact_.springSums(), gid, savedRows, owned);
-                Impl::scatterFromGidOrder(field("contact_search_position"), contact_.searchPositions(), gid,
-                                          savedRows, owned);
-                Impl::scatterFromGidOrder(field("contact_friction_work"), contact_.frictionWorks(), gid, savedRows,
-                                          owned);
-            });
+        onThisRank([&] { contact_.restoreFields(field, gid, savedRows, owned); });
         agree();
         ranks_.exchange(contact_.searchPositions()); // the reference halo's, from their owners
         refreshGhostPositions(ghosts_, contact_.searchPositions());

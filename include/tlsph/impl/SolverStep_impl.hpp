@@ -36,7 +36,7 @@ void Solver<MemorySpace>::kickDrift(double dt, double t, double* maxMove2)
         k.prescribedV = p_.prescribedV;
         k.mass = p_.mass;
         k.constraint = p_.constraint;
-        k.externalWork = externalWork_;
+        k.externalWork = works_.externalWork();
         k.dt = dt;
         k.halfDt = 0.5 * dt;
         k.ramp = ramp;
@@ -174,9 +174,9 @@ void Solver<MemorySpace>::forceKick(double dt, double t, bool kick)
         k.energy = p_.energy;
         k.v = p_.v;
         k.a = p_.a;
-        k.hourglassForce = hourglassForce_;
-        k.externalWork = externalWork_;
-        k.hourglassWork = hourglassWork_;
+        k.hourglassForce = works_.hourglassForce();
+        k.externalWork = works_.externalWork();
+        k.hourglassWork = works_.hourglassWork();
         if (contact_.active())
         {
             k.contactForce = contact_.forces();

@@ -6,7 +6,7 @@
 // runtime member (it may be padded), so every x(j, c) in a pair loop costs an integer multiply
 // by a loaded stride, and a store anywhere in the loop makes the compiler reload the stride and
 // the data pointer. The step's particle and pair arrays are never padded: this checks that once,
-// on the host, and indexes data[N * i + c]. Measured in perf/README.md ("dense rows").
+// on the host, and indexes data[N * i + c]. Measured in perf/LOG.md ("dense rows").
 #include <tlsph/Types.hpp>
 
 #include <Kokkos_Core.hpp>

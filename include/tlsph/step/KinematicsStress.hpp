@@ -141,7 +141,7 @@ struct KinematicsStress
             }
         }
         // The sums with W (a Shepard term: Shepard and mixed corrections only) in a pass of their
-        // own, so that the first keeps its sums in registers (measured: perf/README.md).
+        // own, so that the first keeps its sums in registers (measured: perf/LOG.md).
         if (grad.shepardTerm)
             for (PairIndex p = rows.begin(i); p < end; p += stride)
             {

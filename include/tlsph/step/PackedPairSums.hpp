@@ -14,7 +14,7 @@
 // the scalar loop's order and every sum its operations (but for the hourglass weight, divided by
 // |x_IJ|^2 before the stretch is formed): the results are the scalar loop's to round-off
 // (tests/tstSolverPatch.hpp compares them). Measured against transposing four pairs' blocks (GROMACS' and LAMMPS-INTEL's
-// layout) and against gathers: perf/README.md, "packed pair loops".
+// layout) and against gathers: perf/LOG.md, "packed pair loops".
 //
 // Written with the GCC / Clang vector extensions (no intrinsics): the compiler lowers them to AVX2
 // or wider where -march allows, to narrower vectors elsewhere. CUDA and HIP compilations, and
@@ -89,7 +89,7 @@ void packNeighbourBlocks(ExecSpace const& space, int owned, int total, DenseTens
 // block of particle 3j/8: on 2 threads the second thread's kick-drift wrote into what the first
 // had packed and read in the force, which made it 3 times slower at 64,000 particles when the two
 // cores share no cache. Chunks of 128 particles, not the policy's, cost the kick-drift 40 % at
-// 512,000: short runs stream worse. Measured in perf/README.md.
+// 512,000: short runs stream worse. Measured in perf/LOG.md.
 struct KinematicsBlock
 {
     static constexpr int size = 9, X = 0, u = 3, v = 6;

@@ -167,7 +167,7 @@ struct TotalLagrangianForce
     KOKKOS_INLINE_FUNCTION void operator()(int i, double fOut[Dim], double fhgOut[Dim]) const
     {
         // Sums in locals, not through the output pointers: the compiler kept those in memory (a
-        // store and a reload per pair; the gain measured within noise, perf/README.md).
+        // store and a reload per pair; the gain measured within noise, perf/LOG.md).
         double f[Dim], fhg[Dim];
         BodyModel const& model = bodies(body(i));
         bool const variational = model.momentum == MomentumForm::Variational;
@@ -192,7 +192,7 @@ struct TotalLagrangianForce
         PairIndex const end = rows.end(i);
         int const stride = rows.stride();
         // The momentum form and the hourglass term as compile-time choices of the pair loop:
-        // a loop without branches keeps its sums in registers (measured: perf/README.md).
+        // a loop without branches keeps its sums in registers (measured: perf/LOG.md).
         if (variational)
         {
             if (alpha > 0.0)
