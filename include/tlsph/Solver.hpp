@@ -34,6 +34,7 @@
 #include <tlsph/StepStatus.hpp>
 #include <tlsph/step/Axisymmetric.hpp>
 #include <tlsph/step/StepFlags.hpp>
+#include <tlsph/solver/CohesivePairs.hpp>
 #include <tlsph/solver/WorkAccounts.hpp>
 
 #include <Kokkos_Core.hpp>
@@ -151,7 +152,7 @@ class Solver
     long brokenPairs() const;
     // The pairs' integrity phi in the order of the reference list (tlsph/PairFailure.hpp); empty
     // when no body is cohesive.
-    Kokkos::View<double*, MemorySpace> pairIntegrity() const { return pairIntegrity_; }
+    Kokkos::View<double*, MemorySpace> pairIntegrity() const { return cohesive_.phi(); }
 
     EnergyBalance energy() const;
     MomentumBalance momentum() const;
@@ -208,7 +209,6 @@ class Solver
     void setup();
     void findReversePairs(); // reverse_ (for the pre-cracks); checks that the list is symmetric
     void fillPairKernel();   // the stored source's slopes (and values), the hourglass weights
-    void setupPairIntegrity(); // cohesive bodies: phi = 1 on intact pairs, 0 on broken ones
     // The step's kernels, by dimension and gradient source.
     void kickDrift(double dt, double t, double* maxMove2);
     // Problems go to flags_. movedBlocks: the kick-drift wrote the owned particles' kinematics
@@ -265,13 +265,7 @@ class Solver
     Kokkos::View<int*, MemorySpace> rowLostPair_; // RowChange per owned row
     Kokkos::View<long[1], MemorySpace> brokenCount_; // reference pairs broken so far
     bool anyPairFailure_ = false;                   // some body has a pair failure criterion
-    // Some body's pairs are cohesive (tlsph/PairFailure.hpp): then, per reference pair, the
-    // integrity phi and its change in this step's break (read by the kinematics), per owned row
-    // whether any of its phi changed in this step's break (else its changes are all 0), and per
-    // owned particle the dissipated fracture energy. Empty otherwise.
-    bool anyCohesive_ = false;
-    Kokkos::View<double*, MemorySpace> pairIntegrity_, pairIntegrityChange_, fractureWork_;
-    Kokkos::View<int*, MemorySpace> rowIntegrityChanged_;
+    CohesivePairs<MemorySpace> cohesive_; // some body's pairs are cohesive: phi, its change, fracture work
     // Stored source, per pair in row order (tlsph/PairGradient.hpp): V_J s_IJ, V_J W_IJ (with a
     // Shepard term) and V_J W_IJ / |X_IJ|^2 (with hourglass control).
     Kokkos::View<double*, MemorySpace> pairSlope_, pairValue_, hourglassWeight_;

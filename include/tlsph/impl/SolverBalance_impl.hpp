@@ -18,8 +18,7 @@ double Solver<MemorySpace>::allocatedBytes() const
     total += b(grad_.g) + b(grad_.w) + b(grad_.shepard) + b(grad_.gradShepard) + b(grad_.B) + b(grad_.status);
     total += b(rowA_) + b(rowC_) + b(stressQ_) + b(stressR_) + b(neighbourBlocks_) + b(gradientOptions_) + b(bodies_);
     total += works_.allocatedBytes() + b(stepLimit_) + b(radius_) + b(rowLostPair_);
-    total += b(flags_.values) + b(brokenCount_) + b(pairIntegrity_) + b(pairIntegrityChange_) + b(fractureWork_) +
-             b(rowIntegrityChanged_);
+    total += b(flags_.values) + b(brokenCount_) + cohesive_.allocatedBytes();
     total += b(ghosts_.source) + b(ghosts_.reflection) + b(ghosts_.centre) + b(ghosts_.ghostOf);
     return total + contact_.allocatedBytes();
 }
@@ -75,11 +74,9 @@ EnergyBalance Solver<MemorySpace>::energy() const
         ranks_.sum(contact, 2);
     b.contact = contact[0];
     b.friction = contact[1];
-    if (anyCohesive_)
+    if (cohesive_.active())
     {
-        auto fw = fractureWork_;
-        b.fracture = sum2_(
-            "tlsph::Solver::fractureWork", p_.numOwned, KOKKOS_LAMBDA(long i, double* s) { s[0] += fw(i); })[0];
+        b.fracture = cohesive_.fractureWorkSum(sum2_, p_.numOwned);
         ranks_.sum(&b.fracture, 1);
     }
     return b;

@@ -102,23 +102,6 @@ void Solver<MemorySpace>::fillPairKernel()
 }
 
 template <class MemorySpace>
-void Solver<MemorySpace>::setupPairIntegrity()
-{
-    if (!anyCohesive_)
-        return;
-    pairIntegrity_ = Kokkos::View<double*, MemorySpace>(
-        Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::pairIntegrity"), list_.numPairs());
-    pairIntegrityChange_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::pairIntegrityChange", list_.numPairs());
-    rowIntegrityChanged_ = Kokkos::View<int*, MemorySpace>("tlsph::Solver::rowIntegrityChanged", numRows_);
-    fractureWork_ = Kokkos::View<double*, MemorySpace>("tlsph::Solver::fractureWork", p_.numOwned);
-    auto phi = pairIntegrity_;
-    auto indices = list_.indices;
-    Kokkos::parallel_for(
-        "tlsph::Solver::pairIntegrity", Kokkos::RangePolicy<execution_space>(execution_space(), 0, list_.numPairs()),
-        KOKKOS_LAMBDA(PairIndex p) { phi(p) = indices(p) >= 0 ? 1.0 : 0.0; }); // pre-cracks: 0
-}
-
-template <class MemorySpace>
 Kokkos::View<int*, MemorySpace> Solver<MemorySpace>::pairMask() const
 {
     Kokkos::View<int*, MemorySpace> mask("tlsph::Solver::pairMask", list_.numPairs());
@@ -194,9 +177,9 @@ void Solver<MemorySpace>::breakStretchedPairs()
     auto ghostCentre = ghosts_.centre;
     auto damage = p_.pairDamage;
     auto sigma = p_.sigma;
-    auto phi = pairIntegrity_;
-    auto dphi = pairIntegrityChange_;
-    auto changed = rowIntegrityChanged_;
+    auto phi = cohesive_.phi();
+    auto dphi = cohesive_.dphi();
+    auto changed = cohesive_.rowChanged();
     Kokkos::parallel_for(
         "tlsph::Solver::breakStretchedPairs", Kokkos::RangePolicy<execution_space>(execution_space(), 0, rowCount),
         KOKKOS_LAMBDA(int i) {

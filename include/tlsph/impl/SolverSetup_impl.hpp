@@ -215,11 +215,14 @@ void Solver<MemorySpace>::setup()
     if ((anyPairFailure_ || !settings_.preCracks.empty()) && anyUpdatedLagrangian_)
         throw std::invalid_argument("tlsph::Solver: pair failure and pre-cracks need total Lagrangian "
                                     "bodies (a reference pair list)");
-    anyCohesive_ = false;
+    bool anyCohesive = false;
     for (auto const& b : bodiesHost_)
-        anyCohesive_ = anyCohesive_ || b.pairFailure.cohesive();
+        anyCohesive = anyCohesive || b.pairFailure.cohesive();
     applyPreCracks();
-    setupPairIntegrity();
+    cohesive_ = CohesivePairs<MemorySpace>();
+    if (anyCohesive) // phi = 1 on intact pairs, 0 on the pre-cracks' broken ones
+        cohesive_.initialize(Kokkos::View<LocalIndex const*, MemorySpace>(list_.indices), list_.numPairs(), numRows_,
+                             p_.numOwned);
     neighbourBlocks_ = Kokkos::View<double*, MemorySpace>();
     if (packedForce()) // zeroed: the padding, read by the unused fourth lane of the last loads, is defined
         neighbourBlocks_ = Kokkos::View<double*, MemorySpace>(
@@ -417,7 +420,7 @@ bool Solver<MemorySpace>::packedForce() const
     for (auto const& b : bodiesHost_)
         variational = variational || b.momentum == MomentumForm::Variational;
     return settings_.packedPairSums && variational && settings_.dim == 3 && !settings_.axisymmetric &&
-           !anyUpdatedLagrangian_ && !anyCohesive_ && settings_.pairGradient == PairGradientSource::Stored &&
+           !anyUpdatedLagrangian_ && !cohesive_.active() && settings_.pairGradient == PairGradientSource::Stored &&
            list_.width == 1 && std::is_same<typename MemorySpace::memory_space, Kokkos::HostSpace>::value;
 #else
     return false;

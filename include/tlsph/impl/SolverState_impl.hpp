@@ -34,8 +34,7 @@ SolverState Solver<MemorySpace>::state() const
         contact_.save(s, order);
         ranks_.sum(&s.frictionWork, 1); // every rank's (the same on every rank)
     }
-    if (anyCohesive_)
-        s.fields.push_back(Impl::gatherInGidOrder("fracture_work", fractureWork_, order));
+    cohesive_.save(s, order);
     s.brokenPairs = brokenPairs();
     if (!anyUpdatedLagrangian_) // UL lists are searched again every step: no mask to keep
     {
@@ -43,7 +42,7 @@ SolverState Solver<MemorySpace>::state() const
         auto const list = hostCopy(list_);
         auto const rows = list.rows();
         auto const indices = list.indices;
-        auto phi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), pairIntegrity_);
+        auto phi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cohesive_.phi());
         s.rowLength.assign(n, 0);
         for (std::size_t r = 0; r < n; ++r)
             s.rowLength[r] = rows.count(order[r]);
@@ -51,7 +50,7 @@ SolverState Solver<MemorySpace>::state() const
         for (std::size_t r = 0; r < n; ++r)
             start[r + 1] = start[r] + s.rowLength[r];
         s.pairMask.assign(std::size_t(start[n]), 1);
-        if (anyCohesive_)
+        if (cohesive_.active())
             s.pairIntegrity.assign(std::size_t(start[n]), 1.0);
         for (std::size_t r = 0; r < n; ++r)
         {
@@ -60,7 +59,7 @@ SolverState Solver<MemorySpace>::state() const
             for (PairIndex p = rows.begin(k); p < rows.end(k); p += rows.stride(), ++slot)
             {
                 s.pairMask[std::size_t(slot)] = std::uint8_t(indices(p) >= 0);
-                if (anyCohesive_)
+                if (cohesive_.active())
                     s.pairIntegrity[std::size_t(slot)] = phi(p);
             }
         }
@@ -103,8 +102,8 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         auto const names = Contact<MemorySpace>::fieldNames();
         expected.insert(expected.end(), names.begin(), names.end());
     }
-    if (anyCohesive_)
-        expected.push_back("fracture_work");
+    for (auto const& name : cohesive_.fieldNames())
+        expected.push_back(name);
     auto field = [&](std::string const& name) -> SolverState::Field const&
     {
         for (auto const& f : s.fields)
@@ -126,8 +125,7 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         [&]
         {
             works_.restore(field, gid, savedRows, owned);
-            if (anyCohesive_)
-                Impl::scatterFromGidOrder(field("fracture_work"), fractureWork_, gid, savedRows, owned);
+            cohesive_.restore(field, gid, savedRows, owned);
         });
     agree();
     if (countersRestored_)
@@ -170,7 +168,7 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         auto const list = hostCopy(list_);
         auto const rows = list.rows();
         auto const indices = list.indices;
-        auto phi = Kokkos::create_mirror_view(pairIntegrity_);
+        auto phi = Kokkos::create_mirror_view(cohesive_.phi());
         auto body = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.body);
         Kokkos::View<int*, Kokkos::HostSpace> selected("selected", std::size_t(numRows_));
         long broken = 0, touched = 0; // broken pairs of the owned rows, of all rows
@@ -187,10 +185,10 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                 if (std::size_t(start[saved]) != s.pairMask.size())
                     throw std::runtime_error("the saved pair mask has " + std::to_string(s.pairMask.size()) +
                                              " entries, its rows " + std::to_string(start[saved]));
-                if (s.pairIntegrity.size() != (anyCohesive_ ? s.pairMask.size() : 0))
+                if (s.pairIntegrity.size() != (cohesive_.active() ? s.pairMask.size() : 0))
                     throw std::runtime_error("the saved state has " + std::to_string(s.pairIntegrity.size()) +
                                              " pair integrities, this case " +
-                                             (anyCohesive_ ? "one per pair (" + std::to_string(s.pairMask.size()) + ")"
+                                             (cohesive_.active() ? "one per pair (" + std::to_string(s.pairMask.size()) + ")"
                                                            : std::string("none (no cohesive pairs)")));
                 for (std::size_t k = 0; k < std::size_t(numRows_); ++k)
                 {
@@ -209,7 +207,7 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                         bool const intact = s.pairMask[at] != 0;
                         int const j = Impl::pairNeighbour(indices(p));
                         indices(p) = intact ? j : -1 - j;
-                        if (anyCohesive_) // a pair a failed particle broke keeps its phi until the next break
+                        if (cohesive_.active()) // a pair a failed particle broke keeps its phi until the next break
                             phi(p) = s.pairIntegrity[at];
                         if (!intact)
                         {
@@ -232,12 +230,8 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
                                      " broken pairs, the saved count " +
                                      std::to_string(s.brokenPairs));
         Kokkos::deep_copy(list_.indices, indices);
-        if (anyCohesive_)
-        {
-            Kokkos::deep_copy(pairIntegrity_, phi);
-            Kokkos::deep_copy(pairIntegrityChange_, 0.0); // the next step's break sets them
-            Kokkos::deep_copy(rowIntegrityChanged_, 0);
-        }
+        if (cohesive_.active())
+            cohesive_.restoreIntegrity(phi);
         auto countHost = Kokkos::create_mirror_view(brokenCount_);
         countHost(0) = ownedBroken;
         Kokkos::deep_copy(brokenCount_, countHost);

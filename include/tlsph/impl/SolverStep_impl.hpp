@@ -122,17 +122,17 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt, bool movedBlocks)
                     }
                 if constexpr (decltype(cohesiveTag)::value)
                 {
-                    k.phi = pairIntegrity_;
-                    k.dphi = pairIntegrityChange_;
-                    k.rowChanged = rowIntegrityChanged_;
-                    k.fractureWork = fractureWork_;
+                    k.phi = cohesive_.phi();
+                    k.dphi = cohesive_.dphi();
+                    k.rowChanged = cohesive_.rowChanged();
+                    k.fractureWork = cohesive_.fractureWork();
                     k.mass = p_.mass;
                     k.rho0 = p_.rho0;
                 }
                 stepFor("tlsph::Solver::kinematicsStress", execution_space(), 0, p_.numOwned, k);
             };
             // Bodies without cohesive pairs run the kernel that reads nothing more per pair.
-            if (anyCohesive_)
+            if (cohesive_.active())
                 launchWith(std::true_type());
             else
                 launchWith(std::false_type());
@@ -237,7 +237,7 @@ void Solver<MemorySpace>::forceKick(double dt, double t, bool kick)
                 f.r = stressR_;
                 f.axisymmetry = axisymmetry();
                 f.anyHourglass = anyHourglass_;
-                f.phi = pairIntegrity_;
+                f.phi = cohesive_.phi();
                 if constexpr (decltype(f)::packable)
                     if (neighbourBlocks_.extent(0) > 0)
                     {
@@ -249,7 +249,7 @@ void Solver<MemorySpace>::forceKick(double dt, double t, bool kick)
             };
             auto launchCohesive = [&](auto axisymmetricTag)
             {
-                if (anyCohesive_)
+                if (cohesive_.active())
                     launchWith(axisymmetricTag, std::true_type());
                 else
                     launchWith(axisymmetricTag, std::false_type());
