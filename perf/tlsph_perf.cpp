@@ -28,6 +28,7 @@
 // then a per-kernel breakdown, the memory per particle, and the bandwidth the step reaches
 // against a STREAM-like triad measured on the same execution space.
 #include "MeshFill.hpp"
+#include "CaseBuild.hpp"
 #include "OutputHdf5.hpp"
 #include "RunRanks.hpp"
 

@@ -1,5 +1,8 @@
 // A case's particles on one rank of a many-rank run (CaseParticles.hpp).
 #include "CaseParticles.hpp"
+#include "CaseSize.hpp"
+#include "CaseBuild.hpp"
+#include "CaseSolverTypes.hpp"
 
 #include <tlsph/ReferenceRows.hpp>
 

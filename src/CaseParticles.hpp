@@ -17,6 +17,7 @@
 // A rank holds about 1/size of the particles in the first pass and a part with a 4 h layer in
 // the others.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
 #include "RunRanks.hpp"
 
 #include <tlsph/Decomposition.hpp>

@@ -2,6 +2,9 @@
 
 #include "AtomicFile.hpp"
 #include "CaseModel.hpp"
+#include "CaseSize.hpp"
+#include "CaseBuild.hpp"
+#include "CaseSolverTypes.hpp"
 #include "CaseParticles.hpp"
 #include "CasePhysics.hpp"
 #include "Checkpoint.hpp"

@@ -2,6 +2,7 @@
 // (speed, particle velocity, stress), the output files (HDF5 layout, XDMF index, CSV, summary),
 // bitwise restart, restart after an interrupted checkpoint write, unstable runs, the command.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
 #include "CaseRun.hpp"
 #include "Checkpoint.hpp"
 #include "OutputHdf5.hpp"

@@ -2,6 +2,7 @@
 // names the file, the line (marked "#<<" in the file), the key, and what was expected. The first
 // line of each file, "# expect: a | b | ...", lists substrings the message must hold.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
 #include "CaseReader.hpp"
 
 #include <gtest/gtest.h>

@@ -4,6 +4,7 @@
 // (one-dimensional impact theory, conservation laws). The full cases and their measured
 // numbers: cases/<name>/README.md and docs/validation.md.
 #include "CaseModel.hpp"
+#include "CaseSolverTypes.hpp"
 #include "CaseReader.hpp"
 #include "CaseRun.hpp"
 #include "OutputHdf5.hpp"

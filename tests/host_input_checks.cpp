@@ -2,6 +2,8 @@
 // guard (lattice counts, the memory estimate, --max-memory), particle files, probes, the
 // command's exit codes and its first line of output.
 #include "CaseModel.hpp"
+#include "CaseSize.hpp"
+#include "CaseBuild.hpp"
 #include "MemoryLimit.hpp"
 
 #include <tlsph/Lattice.hpp>

@@ -3,6 +3,7 @@
 // cube is the box shape's lattice), against analytic volumes (sphere, torus) and against the same
 // mesh in other units. The meshes are written by scripts/make_meshes.py.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
 #include "CaseRun.hpp"
 #include "HostRunHelpers.hpp"
 #include "MeshFill.hpp"

@@ -17,7 +17,7 @@ set(HDF5_PREFER_PARALLEL FALSE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 
 get_filename_component(TOP ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
-set(READERS AtomicFile CaseModel CaseParticles CaseReader Checkpoint Correction Decomposition Material
+set(READERS AtomicFile CaseBuild CaseModel CaseParticles CaseReader CaseSize CaseSolverTypes Checkpoint Correction Decomposition Material
     MaterialLibrary MemoryLimit MeshFill MeshFormats MeshSelfIntersection NumberText OutputHdf5 OutputManifest RunRanks
     SmoothingKernel TriangleMesh)
 list(TRANSFORM READERS PREPEND ${TOP}/src/)

@@ -2,6 +2,7 @@
 // limit. A refusal (CaseError, any std::exception) is the expected end; a crash, a sanitizer
 // report, a hang or an allocation over libFuzzer's -malloc_limit_mb is a bug.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
 #include "FuzzInput.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(std::uint8_t const* data, std::size_t size)

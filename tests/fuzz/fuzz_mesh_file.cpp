@@ -2,6 +2,7 @@
 // with an 8 MiB memory limit. The input's first byte picks the format (STL, OBJ, PLY, OFF), the
 // rest is the file.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
 #include "FuzzInput.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(std::uint8_t const* data, std::size_t size)

@@ -1,6 +1,7 @@
 // Fuzz target: a body's particle file (CSV: x, y[, z], volume or mass columns), read through a
 // fixed 2D case and built into particles with an 8 MiB memory limit.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
 #include "FuzzInput.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(std::uint8_t const* data, std::size_t size)

@@ -5,6 +5,8 @@
 // with the same parts, the probes' particles those of a search over all particles, and a case
 // error found by one rank thrown on every rank with the message of one process.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
+#include "CaseSolverTypes.hpp"
 #include "CaseParticles.hpp"
 #include "CaseReader.hpp"
 

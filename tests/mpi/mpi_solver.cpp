@@ -5,6 +5,8 @@
 // same operations on any rank count. The energies and momenta are sums over the ranks, in another
 // order: equal to 1e-12 relative. The time step is a minimum: the same bits.
 #include "CaseModel.hpp"
+#include "CaseBuild.hpp"
+#include "CaseSolverTypes.hpp"
 #include "CaseReader.hpp"
 
 #include <tlsph/RankParticles.hpp>
