@@ -2,7 +2,7 @@
 """Every Kokkos::View of rank 2 or more in tlsph's headers and sources names its layout.
 
 A View that names none is LayoutRight on the host and LayoutLeft on a GPU, so code that passes the
-host's tests can read a GPU's arrays in the wrong order (step/DenseRows.hpp indexes rows). Views
+host's tests can read a GPU's arrays in the wrong order (DenseRows.hpp indexes rows). Views
 in HostSpace are exempt (LayoutRight in every build). Prints each offending declaration with its
 file and line, and exits 1 if there is one.
 

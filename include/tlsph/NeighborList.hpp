@@ -11,7 +11,7 @@
 // once, TL) and current positions (contact, conventional SPH).
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/Types.hpp>
-#include <tlsph/step/DenseRows.hpp>
+#include <tlsph/DenseRows.hpp>
 
 #include <Kokkos_Core.hpp>
 

@@ -19,7 +19,7 @@
 #include <tlsph/CorrectedGradient.hpp>
 #include <tlsph/SmoothingKernel.hpp>
 #include <tlsph/SolverSettings.hpp>
-#include <tlsph/step/DenseRows.hpp>
+#include <tlsph/DenseRows.hpp>
 
 #include <Kokkos_Core.hpp>
 

@@ -19,7 +19,7 @@ using GlobalId = std::int64_t;
 // Every vector and tensor is stored with three components; 1D and 2D problems leave the
 // unused components at zero (vectors) or identity (tensors). `dim` says which are active.
 // Vectors and tensors are rows, LayoutRight in every memory space (a GPU's default is LayoutLeft):
-// the pair loops read them as rows of 3 and 9 (step/DenseRows.hpp), a 3-vector one 24 B gather.
+// the pair loops read them as rows of 3 and 9 (DenseRows.hpp), a 3-vector one 24 B gather.
 template <class MemorySpace>
 struct Views
 {

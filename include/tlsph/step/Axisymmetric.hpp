@@ -32,7 +32,7 @@
 // lies on the axis: lattice points sit at R >= dx/2 (the cell centres), the hoop stretch divides by
 // that, and a particle pushed onto or across the axis (r <= 0) has det F <= 0 and stops the run.
 #include <tlsph/SmallMatrix.hpp>
-#include <tlsph/step/DenseRows.hpp>
+#include <tlsph/DenseRows.hpp>
 
 #include <Kokkos_Core.hpp>
 

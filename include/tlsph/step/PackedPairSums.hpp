@@ -20,7 +20,7 @@
 // or wider where -march allows, to narrower vectors elsewhere. CUDA and HIP compilations, and
 // compilers without the extensions, keep the scalar loops (TLSPH_PACKED_PAIR_SUMS undefined).
 #include <tlsph/Types.hpp>
-#include <tlsph/step/DenseRows.hpp>
+#include <tlsph/DenseRows.hpp>
 #include <tlsph/step/StepLaunch.hpp>
 
 #include <Kokkos_Core.hpp>

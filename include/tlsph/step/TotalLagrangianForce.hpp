@@ -18,7 +18,7 @@
 #include <tlsph/NeighborList.hpp>
 #include <tlsph/PairGradient.hpp>
 #include <tlsph/step/Axisymmetric.hpp>
-#include <tlsph/step/DenseRows.hpp>
+#include <tlsph/DenseRows.hpp>
 #include <tlsph/step/PackedPairSums.hpp>
 
 #include <Kokkos_Core.hpp>
