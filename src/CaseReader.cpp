@@ -162,6 +162,7 @@ struct AliasBudget : YAML::EventHandler
     void OnNull(YAML::Mark const& mark, YAML::anchor_t anchor) override { leaf(mark, anchor); }
     void OnAlias(YAML::Mark const& mark, YAML::anchor_t anchor) override
     {
+        progress(mark);
         sawAlias = true;
         for (auto const& o : open)
             if (o.first == anchor) // inside the node it names: a cycle (the tree walks recursed for ever)
@@ -177,24 +178,29 @@ struct AliasBudget : YAML::EventHandler
     {
         leaf(mark, anchor);
     }
-    void OnSequenceStart(YAML::Mark const&, std::string const&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override
+    void OnSequenceStart(YAML::Mark const& mark, std::string const&, YAML::anchor_t anchor,
+                         YAML::EmitterStyle::value) override
     {
+        progress(mark);
         open.push_back({anchor, 1.0});
     }
     void OnSequenceEnd() override { close(); }
-    void OnMapStart(YAML::Mark const&, std::string const&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override
+    void OnMapStart(YAML::Mark const& mark, std::string const&, YAML::anchor_t anchor,
+                    YAML::EmitterStyle::value) override
     {
+        progress(mark);
         open.push_back({anchor, 1.0});
     }
     void OnMapEnd() override { close(); }
 
-    bool exceeded = false, sawAlias = false, cycle = false;
+    bool exceeded = false, sawAlias = false, cycle = false, stalled = false;
     YAML::Mark where; // the value that passed the limit
     double total = 0.0;
 
   private:
     void leaf(YAML::Mark const& mark, YAML::anchor_t anchor)
     {
+        progress(mark);
         if (anchor)
             sizes[anchor] = 1.0;
         add(mark, 1.0);
@@ -223,8 +229,27 @@ struct AliasBudget : YAML::EventHandler
             throw Exceeded{};
         }
     }
+    // yaml-cpp repeats some malformed flow collections without reading on: every value takes at
+    // least one character, so 10^4 events at one place are such a loop (under the fuzzer's
+    // sanitizers the 10^6 values of the budget took 14 s to reach).
+    void progress(YAML::Mark const& mark)
+    {
+        if (mark.pos != lastPos)
+        {
+            lastPos = mark.pos;
+            samePlace = 0;
+        }
+        else if (++samePlace > 10000)
+        {
+            stalled = true;
+            where = mark;
+            throw Exceeded{};
+        }
+    }
     std::vector<std::pair<YAML::anchor_t, double>> open;
     std::map<YAML::anchor_t, double> sizes;
+    int lastPos = -1;
+    long samePlace = 0;
 };
 
 // The case file's text: a regular file (a FIFO blocked for ever) of at most maxCaseFileBytes.
@@ -278,6 +303,9 @@ CaseNode CaseNode::load(std::string const& file)
             if (budget.cycle)
                 throw CaseError(at + ": YAML syntax error: found a YAML alias (*name) inside the node its anchor (&name) names, "
                                      "expected an alias after the end of the node it repeats");
+            if (budget.stalled)
+                throw CaseError(at + ": YAML syntax error: the parser repeats here without reading on (a malformed "
+                                     "flow collection), expected YAML that parses");
             if (budget.exceeded && budget.sawAlias)
                 throw CaseError(at + ": found YAML aliases (*name) that expand the case to more than 1e6 values, "
                                      "expected a case of at most 1e6 values with its aliases written out");

@@ -1,4 +1,4 @@
-# expect: YAML syntax error: more than 1e6 values by this line | expected a case of at most 1e6 values
+# expect: YAML syntax error: the parser repeats here without reading on | expected YAML that parses
 # Study case (issue 14, README "LAMMPS comparison"): taylor_bar.yaml with the Johnson-Cook
 # strain-rate term ermoved (C = 0) and no JC damage. A diagnostic, not a fit: it shows how much of
 # the length the rate term carries. Measured: 16.21 mm long (the test: 16.21), foot 14.40 mm (test 13.56).
