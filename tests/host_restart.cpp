@@ -834,12 +834,21 @@ TEST(Restart, ACheckpointOverTheFileSizeLimitEndsWithExitOneTheReasonAndASummary
     expectACleanWriteFailure(rc, err, out, "File too large");
 }
 
-TEST(Restart, ACheckpointOnAFullDiskEndsWithExitOneTheReasonAndASummary)
+// A 1 MiB tmpfs at a scratch folder named `name`, where this test may mount one (root, in a
+// mount namespace of its own); empty where it cannot.
+std::string mountSmallDisk(std::string const& name)
 {
-    // A 1 MiB tmpfs, where this test may mount one (root in a mount namespace of its own).
-    auto const disk = scratch("full_tmpfs");
+    auto const disk = scratch(name);
     fs::create_directories(disk);
     if (std::system(("mount -t tmpfs -o size=1m tmpfs " + disk + " 2> /dev/null").c_str()) != 0)
+        return "";
+    return disk;
+}
+
+TEST(Restart, ACheckpointOnAFullDiskEndsWithExitOneTheReasonAndASummary)
+{
+    auto const disk = mountSmallDisk("full_tmpfs");
+    if (disk.empty())
         GTEST_SKIP() << "cannot mount a tmpfs here (not root): the full-disk case is covered by the file-size limit";
     auto const file = writeCase("plate_full", plateWithBigCheckpoints());
     std::string const out = disk + "/out";
@@ -853,9 +862,8 @@ TEST(Restart, ACheckpointOnAFullDiskEndsWithExitOneTheReasonAndASummary)
 TEST(Restart, UnderMpirunACheckpointOnAFullDiskEndsWithExitOneAndTheReason)
 {
     // MPI-IO reports the short write with no errno: the reason is the disk's free space.
-    auto const disk = scratch("full_tmpfs_mpi");
-    fs::create_directories(disk);
-    if (std::system(("mount -t tmpfs -o size=1m tmpfs " + disk + " 2> /dev/null").c_str()) != 0)
+    auto const disk = mountSmallDisk("full_tmpfs_mpi");
+    if (disk.empty())
         GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
     auto const file = writeCase("plate_full_mpi", plateWithBigCheckpoints());
     std::string const out = disk + "/out";
@@ -876,9 +884,8 @@ TEST(Restart, AnOutputFolderOnAReadOnlyDiskIsRefusedWithThePathAndTheReason)
 {
     // A read-only tmpfs (permission bits do not stop root; a read-only mount does): an existing
     // empty folder on it, and a folder the run would create there.
-    auto const disk = scratch("readonly_tmpfs");
-    fs::create_directories(disk);
-    if (std::system(("mount -t tmpfs -o size=1m tmpfs " + disk + " 2> /dev/null").c_str()) != 0)
+    auto const disk = mountSmallDisk("readonly_tmpfs");
+    if (disk.empty())
         GTEST_SKIP() << "cannot mount a tmpfs here (not root)";
     fs::create_directories(disk + "/out");
     ASSERT_EQ(std::system(("mount -o remount,ro " + disk).c_str()), 0);
