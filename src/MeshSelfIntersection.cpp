@@ -117,12 +117,14 @@ MeshSelfIntersection meshSelfIntersection(TriangleMesh const& mesh, double maxWo
         return result;
 
     // Cells about one per triangle, then coarser by halves down to one cell: the grid that needs
-    // the least work (registrations plus pairs sharing a cell) is used.
+    // the least work (registrations plus pairs sharing a cell) is used, among those whose
+    // registrations (4 bytes each) stay within 32 per triangle and 10^6 more (one cell: one each).
     double volume = 1.0;
     for (int d = 0; d < 3; ++d)
         volume *= std::max(hi[d] - lo[d], 1e-6 * largest);
     Grid best{lo, 0.0, {1, 1, 1}};
     double bestWork = 1e308;
+    double const maxRegistrations = 32.0 * double(usedCount) + 1e6;
     for (double side = std::max(std::cbrt(volume / double(usedCount)), largest / 4096.0);;
          side *= 2.0)
     {
@@ -132,7 +134,7 @@ MeshSelfIntersection meshSelfIntersection(TriangleMesh const& mesh, double maxWo
         if (g.size() <= 2 * usedCount + 8)
         {
             double work = registrations(g, boxes, used);
-            if (work <= std::min(maxWork, bestWork))
+            if (work <= maxRegistrations && work < bestWork)
             {
                 std::vector<std::uint32_t> count(g.size(), 0);
                 for (std::size_t t = 0; t < n; ++t)

@@ -21,6 +21,7 @@ struct MeshSelfIntersection
 };
 
 // maxWork bounds registrations of triangles in grid cells plus pair tests (a surface of a few
-// huge triangles among many small ones may need more than any grid allows).
+// huge triangles among many small ones may need more than any grid allows); the registrations
+// alone stay within 32 per triangle and 10^6 more, so the check's memory is of the mesh's order.
 MeshSelfIntersection meshSelfIntersection(TriangleMesh const& mesh, double maxWork = 1e9);
 } // namespace tlsph
