@@ -606,7 +606,7 @@ TEST(TLSPH_SUITE(PairFailure), PreCrackIn3dCutsThroughTheThickness)
 }
 
 // Kalthoff-Winkler's set-up: a pre-crack that starts on a symmetry plane cuts the pairs to the
-// mirror particles too, where they cross the crack's image (Solver::applyPreCracks reads each
+// mirror particles too, where they cross the crack's image (PairBreaking::applyPreCracks reads each
 // ghost's plane from MirrorGhosts::centre). Reference, by this test's own geometry: a reference
 // pair is broken exactly when its segment crosses the line y = y0 within |x| <= a, the crack
 // [0, a] and its image [-a, 0]; a ghost's position is its source's mirrored across x = 0. The ends

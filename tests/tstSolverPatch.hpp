@@ -535,7 +535,7 @@ TEST(TLSPH_SUITE(SolverPatch), SavedBrokenPairsRestoreOnAnotherParticleOrder)
     // the broken pairs, named by the row's global id, the neighbour's and its reflection and read
     // from each solver's list directly, must be the same set. The saved mask holds each row's
     // pairs in list order, which is storage-free because the reference rows are sorted by
-    // neighbour id and reflection (Solver::rowKeys); a list left in search order (by cell, then
+    // neighbour id and reflection (mirrorRowKeys); a list left in search order (by cell, then
     // local index) would break other pairs here.
     auto brokenPairs = [](Solver<MemSpace> const& solver)
     {

@@ -202,6 +202,27 @@ void refreshGhostCorrection(MirrorGhosts<MemorySpace> const& ghosts, ScalarView 
         });
 }
 
+// The key of every particle as a row's neighbour: 8 global id + its reflection (0 for a particle
+// that is not a mirror ghost), the order of each reference row (the same sums on any number of
+// ranks) and the contact's candidates.
+template <class MemorySpace>
+Kokkos::View<long long*, MemorySpace> mirrorRowKeys(ParticleSet<MemorySpace> const& p,
+                                                    MirrorGhosts<MemorySpace> const& ghosts)
+{
+    using exec = typename MemorySpace::execution_space;
+    Kokkos::View<long long*, MemorySpace> key(Kokkos::ViewAllocateWithoutInitializing("tlsph::Solver::rowKey"),
+                                              p.numTotal());
+    auto const gid = p.gid;
+    int const firstMirror = ghosts.numSources, numMirrors = ghosts.numGhost;
+    auto const refl = ghosts.reflection;
+    Kokkos::parallel_for(
+        "tlsph::Solver::rowKey", Kokkos::RangePolicy<exec>(exec(), 0, p.numTotal()), KOKKOS_LAMBDA(int i) {
+            int const m = i - firstMirror;
+            key(i) = 8 * (long long)gid(i) + (m >= 0 && m < numMirrors ? refl(m) : 0);
+        });
+    return key;
+}
+
 template <class MemorySpace>
 ParticleSet<MemorySpace> addMirrorGhosts(ParticleSet<MemorySpace> const& p,
                                          std::vector<SymmetryPlane> const& planes, double range,

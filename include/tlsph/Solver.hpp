@@ -24,8 +24,6 @@
 #include <tlsph/DeterministicSum.hpp>
 #include <tlsph/MirrorGhosts.hpp>
 #include <tlsph/NeighborList.hpp>
-#include <tlsph/PairFailure.hpp>
-#include <tlsph/PairGradient.hpp>
 #include <tlsph/ParticleSet.hpp>
 #include <tlsph/SmallMatrix.hpp>
 #include <tlsph/SolverRanks.hpp>
@@ -34,7 +32,9 @@
 #include <tlsph/StepStatus.hpp>
 #include <tlsph/step/Axisymmetric.hpp>
 #include <tlsph/step/StepFlags.hpp>
-#include <tlsph/solver/CohesivePairs.hpp>
+#include <tlsph/solver/PackedPairLoops.hpp>
+#include <tlsph/solver/PairBreaking.hpp>
+#include <tlsph/solver/ReferenceGradient.hpp>
 #include <tlsph/solver/WorkAccounts.hpp>
 
 #include <Kokkos_Core.hpp>
@@ -121,17 +121,17 @@ class Solver
     Particles const& particles() const { return p_; }
     MirrorGhosts<MemorySpace> const& ghosts() const { return ghosts_; }
     // The reference pairs; a broken pair's index is -1 - J.
-    NeighborList<device_type> const& referenceList() const { return list_; }
+    NeighborList<device_type> const& referenceList() const { return reference_.list(); }
     // Contact between bodies: forces of the last evaluation [N], candidate list, statistics.
     Contact<MemorySpace> const& contact() const { return contact_; }
     typename Views<MemorySpace>::Vector contactForces() const { return contact_.forces(); }
-    CorrectedGradient<device_type> const& gradient() const { return grad_; }
+    CorrectedGradient<device_type> const& gradient() const { return reference_.gradient(); }
     SolverSettings const& settings() const { return settings_; }
     // Bytes of every view the solver holds: particle fields (ghosts included), the reference
     // pairs and gradients, the solver's own state, the mirror map and the contact.
     double allocatedBytes() const;
     // Whether the host's packed pair loops run (tlsph/step/PackedPairSums.hpp, settings().packedPairSums).
-    bool packedPairLoops() const { return neighbourBlocks_.extent(0) > 0; }
+    bool packedPairLoops() const { return packed_.active(); }
 
     SolverCounters counters() const;
     // Restart: the particle fields are restored by the caller (same particle order), then this,
@@ -148,11 +148,11 @@ class Solver
 
     // Per-pair mask of the reference list (1 intact, 0 broken), made on request, and the count of
     // broken pairs.
-    Kokkos::View<int*, MemorySpace> pairMask() const;
-    long brokenPairs() const;
+    Kokkos::View<int*, MemorySpace> pairMask() const { return reference_.pairMask(); }
+    long brokenPairs() const { return ranks_.sum(breaking_.brokenHere()); }
     // The pairs' integrity phi in the order of the reference list (tlsph/PairFailure.hpp); empty
     // when no body is cohesive.
-    Kokkos::View<double*, MemorySpace> pairIntegrity() const { return cohesive_.phi(); }
+    Kokkos::View<double*, MemorySpace> pairIntegrity() const { return breaking_.cohesive().phi(); }
 
     EnergyBalance energy() const;
     MomentumBalance momentum() const;
@@ -160,13 +160,14 @@ class Solver
     // The owned particle that set the CFL step of the last stableTimeStep() (-1 before any).
     int timeStepParticle() const { return timeStepParticle_; }
 
-    // Prescribes x = A X + b for every particle (v = 0) and updates F, stress and forces from it
-    // (used by patch tests).
+    // Driving the state from outside (patch and objectivity tests):
+    // prescribes x = A X + b for every particle (v = 0) and updates F, stress and forces from it;
     void imposeAffineDeformation(Mat3 const& A, Vec3 const& b);
-    // Recomputes F, stress (without advancing history: dt = 0) and accelerations.
+    // recomputes F, stress (without advancing history: dt = 0) and accelerations;
     void refreshForces();
-    void setupContactRows();                           // the contact's row keys and halo
-    Kokkos::View<long long*, MemorySpace> rowKeys() const; // 8 global id + reflection of every row
+    // updates F and the stress from the current x, u and v over dt (0: no history), without the
+    // forces; a problem (NaN, an inverted particle) goes to `status`.
+    void computeKinematicsStress(double dt, StepStatus& status);
 
     // Seconds per phase, fenced, when settings().timePhases is on (the reference build always).
     struct Timers
@@ -182,56 +183,23 @@ class Solver
         contact_.setTiming(on);
     }
 
-    // Public for CUDA lambdas and tests; not part of the user interface.
-    // The kinematics and stress of the current positions and velocities over dt (0: no history).
-    void computeKinematicsStress(double dt, StepStatus& status);
-    void rebuildUpdatedLagrangian();
-    // Breaks the reference pairs of failed particles (both directions: the same rule runs in
-    // row J) and recomputes every row that lost a pair, when a particle failed in this step's
-    // stress update (StepFlags, read on the device). On the device, no reduction.
-    void breakFailedPairs();
-    // Breaks the reference pairs whose stretch exceeds their body's critical stretch (both
-    // directions, tlsph/PairFailure.hpp) and recomputes the rows that lost a pair. On the device,
-    // no reduction: the rows that lost nothing return at once.
-    void breakStretchedPairs();
-    // Breaks the pairs that cross the pre-cracks of the settings (and their mirror images across
-    // the symmetry planes, for pairs with a mirror particle). Returns the pairs broken.
-    long applyPreCracks();
-    // After pairs broke (rowLostPair_ marks the rows): new C, B, A, c (and Q, r) for the rows
-    // marked RowRecorrected, their mirror rows, and the pair damage of all.
-    void updateRowsThatLostPairs();
-    void updatePairDamage();
-    // Recomputes C, B (and an updated Lagrangian g) and A, c of the rows rowLostPair_ marks
-    // RowRecorrected (all rows when `all`) from x and volume, each row with its body's kernel and
-    // correction; then the mirror rows.
-    void recomputeGradientRows(bool all, typename Particles::V::Vector const& x,
-                               typename Particles::V::Scalar const& volume);
+  private:
     void setup();
-    void findReversePairs(); // reverse_ (for the pre-cracks); checks that the list is symmetric
-    void fillPairKernel();   // the stored source's slopes (and values), the hourglass weights
-    // The step's kernels, by dimension and gradient source.
+    void setupContactRows(); // the contact's row keys and halo
+    Kokkos::View<long long*, MemorySpace> rowKeys() const { return mirrorRowKeys(p_, ghosts_); }
+    Axisymmetry axisymmetry() const; // what the 2D kernels read of it (off unless axisymmetric)
+    int pairSliceWidth() const;      // the reference list's slice width (settings, or automatic)
+    // The step's phases (tlsph/step/), by dimension and gradient source.
     void kickDrift(double dt, double t, double* maxMove2);
     // Problems go to flags_. movedBlocks: the kick-drift wrote the owned particles' kinematics
     // blocks (packed pair loops) since their u and v last changed.
     void launchKinematicsStress(double dt, bool movedBlocks);
-    void refreshGhostStressState();         // F, P, failed (and Q, r) of the mirror particles
-    void refreshGhostFactors();             // Q, r of the mirror particles (the factored force)
+    void refreshGhostStressState(); // F, P, failed (and Q, r) of the mirror particles
     // Forces and (kick) the second half kick, with each particle's next limit in stepLimit_.
     void forceKick(double dt, double t, bool kick);
     // The next step's limit (before CFL) with its particle, and the first problem StepFlags held
     // (StepFlags::none if none): the step's one wait for the host (tlsph/step/StepLimit.hpp).
     std::pair<Kokkos::MinLoc<double, int>::value_type, int> reduceStepLimit();
-    template <int Dim>
-    RecomputedGradient<Dim, MemorySpace> recomputedGradient() const;
-    template <int Dim>
-    StoredKernel<Dim, MemorySpace> storedKernel() const;
-    template <class Gradient>
-    void setFactors(Gradient& g) const; // what both sources share (tlsph/PairGradient.hpp)
-    template <class Function>
-    void withKernels(Function&& f) const; // f(Gradient) for this problem's dimension and source
-    Axisymmetry axisymmetry() const; // what the 2D kernels read of it (off unless axisymmetric)
-    int pairSliceWidth() const;      // the reference list's slice width (settings, or automatic)
-    bool packedForce() const;        // whether the force takes the packed pair sums (neighbourBlocks_)
     StepStatus problemStatus(int key, StepStatus status) const;
     void fillHostDetails(StepStatus& status) const;
     // Many ranks: the halo's rows of what the next kernel reads, after the drift (motion) and
@@ -242,54 +210,23 @@ class Solver
     StepReduction reduceStep(Kokkos::MinLoc<double, int>::value_type const& limit, bool problem) const;
     StepStatus shareStatus(StepStatus status, int from) const;
 
-  private:
     Particles p_;
     SolverRanks<MemorySpace> ranks_;
     LocalIndex numRows_ = 0; // rows of the reference list (owned, and the halo's first layer)
-    Kokkos::View<int*, MemorySpace> haloFailed_; // many ranks: the halo's failure flags before the exchange
     std::vector<BodyModel> bodiesHost_;
     Kokkos::View<BodyModel*, MemorySpace> bodies_;
     SolverSettings settings_;
-    NeighborList<device_type> list_;
-    // The index of pair (J, I) for pair (I, J), until the pre-cracks are cut; for a pair (I, ghost
-    // J), the pair (source of J, ghost of I) in the source's row.
-    Kokkos::View<PairIndex*, MemorySpace> reverse_;
+    // The feature modules (tlsph/solver/): each owns its views and its part of the checkpoint.
     MirrorGhosts<MemorySpace> ghosts_;
-    // Per owned row, what the last break did to it.
-    enum RowChange : int
-    {
-        RowIntact = 0,        // lost no pair
-        RowRecorrected = 1,   // lost pairs, gets new C, B, g (the selection of updateCorrectedGradient)
-        RowKeepsReference = 2 // lost pairs, keeps its reference correction (tlsph/PairFailure.hpp)
-    };
-    Kokkos::View<int*, MemorySpace> rowLostPair_; // RowChange per owned row
-    Kokkos::View<long[1], MemorySpace> brokenCount_; // reference pairs broken so far
-    bool anyPairFailure_ = false;                   // some body has a pair failure criterion
-    CohesivePairs<MemorySpace> cohesive_; // some body's pairs are cohesive: phi, its change, fracture work
-    // Stored source, per pair in row order (tlsph/PairGradient.hpp): V_J s_IJ, V_J W_IJ (with a
-    // Shepard term) and V_J W_IJ / |X_IJ|^2 (with hourglass control).
-    Kokkos::View<double*, MemorySpace> pairSlope_, pairValue_, hourglassWeight_;
-    Kokkos::View<GradientOptions*, MemorySpace> gradientOptions_; // per body
-    // Total Lagrangian rows (ghosts included): A_I, c_I of the factored form, and
-    // Q_I = P_I A_I^T, r_I = P_I c_I of the last stress (tlsph/PairGradient.hpp); c_I and r_I
-    // empty where no body takes a Shepard term (shepardTerm_).
-    typename Views<MemorySpace>::Tensor rowA_, stressQ_;
-    typename Views<MemorySpace>::Vector rowC_, stressR_;
-    // The force's neighbour blocks (Q, x, X, F per particle, ghosts included), where it takes the
-    // packed pair sums (packedForce()); empty otherwise.
-    Kokkos::View<double*, MemorySpace> neighbourBlocks_;
-    int kinematicsChunkShift_ = 0; // the kinematics blocks' chunks in neighbourBlocks_: 2^shift particles
-    bool shepardTerm_ = false;
-    StepFlags<MemorySpace> flags_;
-    mutable int timeStepParticle_ = -1; // the particle that set the last CFL step
-    CorrectedGradient<device_type> grad_; // rows sized for the ghosts too (mirrors of their sources)
+    ReferenceGradient<MemorySpace> reference_; // the list, corrections, factors, stored kernel
+    PairBreaking<MemorySpace> breaking_;       // broken and cohesive pairs, their rows, fracture work
+    PackedPairLoops<MemorySpace> packed_;      // the host's neighbour blocks (when they apply)
     WorkAccounts<MemorySpace> works_; // hourglass and external work per particle, the last hourglass force
-    Kokkos::View<double*, MemorySpace> stepLimit_; // per owned particle, the force-kick's next limit
-    Kokkos::View<double*, MemorySpace> radius_;
-    Kokkos::View<double*, MemorySpace> currentVolume_; // updated Lagrangian: m / rho at the last list build
-    bool anyUpdatedLagrangian_ = false;
-    bool anyFailureModel_ = false; // some material can fail: its pairs break after the stress
+    Contact<MemorySpace> contact_;
     bool anyHourglass_ = false;
+    StepFlags<MemorySpace> flags_;
+    Kokkos::View<double*, MemorySpace> stepLimit_; // per owned particle, the force-kick's next limit
+    mutable int timeStepParticle_ = -1;            // the particle that set the last CFL step
     double time_ = 0.0;
     double dt_ = 0.0;
     double firstDt_ = 0.0;
@@ -301,7 +238,6 @@ class Solver
     SolverCounters restoredCounters_; // checked against the accumulators in restoreState
     bool countersRestored_ = false;
     Timers timers_;
-    Contact<MemorySpace> contact_;
     // Sums of energies, works and momenta, independent of the thread count.
     DeterministicSum<2, MemorySpace> sum2_;
     DeterministicSum<3, MemorySpace> sum3_;
@@ -312,5 +248,4 @@ class Solver
 #include <tlsph/impl/SolverSetup_impl.hpp>
 #include <tlsph/impl/SolverStep_impl.hpp>
 #include <tlsph/impl/SolverBalance_impl.hpp>
-#include <tlsph/impl/SolverPairs_impl.hpp>
 #include <tlsph/impl/SolverState_impl.hpp>

@@ -13,12 +13,8 @@ double Solver<MemorySpace>::allocatedBytes() const
     auto b = [](auto const& v) { return double(v.span()) * sizeof(typename std::decay_t<decltype(v)>::value_type); };
     double total = 0.0;
     Particles::forEachField([&](char const*, auto const& v) { total += b(v); }, p_);
-    total += b(list_.offsets) + b(list_.indices) + b(list_.lengths) + b(reverse_) + b(pairSlope_) + b(pairValue_) +
-             b(hourglassWeight_);
-    total += b(grad_.g) + b(grad_.w) + b(grad_.shepard) + b(grad_.gradShepard) + b(grad_.B) + b(grad_.status);
-    total += b(rowA_) + b(rowC_) + b(stressQ_) + b(stressR_) + b(neighbourBlocks_) + b(gradientOptions_) + b(bodies_);
-    total += works_.allocatedBytes() + b(stepLimit_) + b(radius_) + b(rowLostPair_);
-    total += b(flags_.values) + b(brokenCount_) + cohesive_.allocatedBytes();
+    total += reference_.allocatedBytes() + breaking_.allocatedBytes() + packed_.allocatedBytes() + b(bodies_);
+    total += works_.allocatedBytes() + b(stepLimit_) + b(flags_.values);
     total += b(ghosts_.source) + b(ghosts_.reflection) + b(ghosts_.centre) + b(ghosts_.ghostOf);
     return total + contact_.allocatedBytes();
 }
@@ -74,9 +70,9 @@ EnergyBalance Solver<MemorySpace>::energy() const
         ranks_.sum(contact, 2);
     b.contact = contact[0];
     b.friction = contact[1];
-    if (cohesive_.active())
+    if (breaking_.cohesive().active())
     {
-        b.fracture = cohesive_.fractureWorkSum(sum2_, p_.numOwned);
+        b.fracture = breaking_.cohesive().fractureWorkSum(sum2_, p_.numOwned);
         ranks_.sum(&b.fracture, 1);
     }
     return b;

@@ -34,36 +34,10 @@ SolverState Solver<MemorySpace>::state() const
         contact_.save(s, order);
         ranks_.sum(&s.frictionWork, 1); // every rank's (the same on every rank)
     }
-    cohesive_.save(s, order);
+    breaking_.saveFields(s, order);
     s.brokenPairs = brokenPairs();
-    if (!anyUpdatedLagrangian_) // UL lists are searched again every step: no mask to keep
-    {
-        // In each row's order, whatever the list's layout (a checkpoint restarts on any).
-        auto const list = hostCopy(list_);
-        auto const rows = list.rows();
-        auto const indices = list.indices;
-        auto phi = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), cohesive_.phi());
-        s.rowLength.assign(n, 0);
-        for (std::size_t r = 0; r < n; ++r)
-            s.rowLength[r] = rows.count(order[r]);
-        std::vector<long> start(n + 1, 0);
-        for (std::size_t r = 0; r < n; ++r)
-            start[r + 1] = start[r] + s.rowLength[r];
-        s.pairMask.assign(std::size_t(start[n]), 1);
-        if (cohesive_.active())
-            s.pairIntegrity.assign(std::size_t(start[n]), 1.0);
-        for (std::size_t r = 0; r < n; ++r)
-        {
-            LocalIndex const k = order[r];
-            long slot = start[r];
-            for (PairIndex p = rows.begin(k); p < rows.end(k); p += rows.stride(), ++slot)
-            {
-                s.pairMask[std::size_t(slot)] = std::uint8_t(indices(p) >= 0);
-                if (cohesive_.active())
-                    s.pairIntegrity[std::size_t(slot)] = phi(p);
-            }
-        }
-    }
+    if (!reference_.updatedLagrangian()) // UL lists are searched again every step: no mask to keep
+        breaking_.save(s, reference_.list(), order);
     return s;
 }
 
@@ -102,7 +76,7 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         auto const names = Contact<MemorySpace>::fieldNames();
         expected.insert(expected.end(), names.begin(), names.end());
     }
-    for (auto const& name : cohesive_.fieldNames())
+    for (auto const& name : breaking_.fieldNames())
         expected.push_back(name);
     auto field = [&](std::string const& name) -> SolverState::Field const&
     {
@@ -125,7 +99,7 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         [&]
         {
             works_.restore(field, gid, savedRows, owned);
-            cohesive_.restore(field, gid, savedRows, owned);
+            breaking_.restoreFields(field, gid, savedRows, owned);
         });
     agree();
     if (countersRestored_)
@@ -154,93 +128,16 @@ void Solver<MemorySpace>::restoreState(SolverState const& s)
         contact_.restoreSearch(p_, s.contactSearched);
     }
 
-    // Broken pairs: the saved masks, and new C, B and g for every row that lost a pair and
-    // recomputes its correction (such a row's correction depends only on its own intact pairs, so
-    // this equals the run's own updates).
-    if (anyUpdatedLagrangian_ != s.rowLength.empty())
-        throw std::runtime_error(anyUpdatedLagrangian_
-                                     ? "the saved state has a reference pair list; this case is "
-                                       "updated Lagrangian"
-                                     : "the saved state has no reference pair list; this case is "
-                                       "total Lagrangian");
-    if (!anyUpdatedLagrangian_)
-    {
-        auto const list = hostCopy(list_);
-        auto const rows = list.rows();
-        auto const indices = list.indices;
-        auto phi = Kokkos::create_mirror_view(cohesive_.phi());
-        auto body = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), p_.body);
-        Kokkos::View<int*, Kokkos::HostSpace> selected("selected", std::size_t(numRows_));
-        long broken = 0, touched = 0; // broken pairs of the owned rows, of all rows
-        onThisRank(
-            [&]
-            {
-                std::size_t const saved = savedRows.size();
-                if (s.rowLength.size() != saved)
-                    throw std::runtime_error("the saved pair list has " + std::to_string(s.rowLength.size()) +
-                                             " rows, the saved state " + std::to_string(saved));
-                std::vector<long> start(saved + 1, 0);
-                for (std::size_t r = 0; r < saved; ++r)
-                    start[r + 1] = start[r] + s.rowLength[r];
-                if (std::size_t(start[saved]) != s.pairMask.size())
-                    throw std::runtime_error("the saved pair mask has " + std::to_string(s.pairMask.size()) +
-                                             " entries, its rows " + std::to_string(start[saved]));
-                if (s.pairIntegrity.size() != (cohesive_.active() ? s.pairMask.size() : 0))
-                    throw std::runtime_error("the saved state has " + std::to_string(s.pairIntegrity.size()) +
-                                             " pair integrities, this case " +
-                                             (cohesive_.active() ? "one per pair (" + std::to_string(s.pairMask.size()) + ")"
-                                                           : std::string("none (no cohesive pairs)")));
-                for (std::size_t k = 0; k < std::size_t(numRows_); ++k)
-                {
-                    long const length = rows.count(LocalIndex(k));
-                    std::size_t const g = std::size_t(gid(k));
-                    std::size_t const r = savedRows(long(g));
-                    if (s.rowLength[r] != length)
-                        throw std::runtime_error("particle " + std::to_string(g) + " has " +
-                                                 std::to_string(s.rowLength[r]) +
-                                                 " reference neighbours in the saved state, " +
-                                                 std::to_string(length) + " in this case");
-                    long slot = start[r];
-                    for (PairIndex p = rows.begin(LocalIndex(k)); p < rows.end(LocalIndex(k)); p += rows.stride())
-                    {
-                        std::size_t const at = std::size_t(slot++);
-                        bool const intact = s.pairMask[at] != 0;
-                        int const j = Impl::pairNeighbour(indices(p));
-                        indices(p) = intact ? j : -1 - j;
-                        if (cohesive_.active()) // a pair a failed particle broke keeps its phi until the next break
-                            phi(p) = s.pairIntegrity[at];
-                        if (!intact)
-                        {
-                            // As the run marked it: a row that keeps its reference correction keeps the
-                            // one this solver built (the reference list with the case's pre-cracks).
-                            selected(k) = bodiesHost_[std::size_t(body(k))].pairFailure.keepsReferenceCorrection()
-                                              ? RowKeepsReference
-                                              : RowRecorrected;
-                            broken += k < owned;
-                            ++touched;
-                        }
-                    }
-                }
-            });
-        agree();
-        long const ownedBroken = broken;
-        broken = ranks_.sum(broken);
-        if (broken != s.brokenPairs)
-            throw std::runtime_error("the saved pair mask has " + std::to_string(broken) +
-                                     " broken pairs, the saved count " +
-                                     std::to_string(s.brokenPairs));
-        Kokkos::deep_copy(list_.indices, indices);
-        if (cohesive_.active())
-            cohesive_.restoreIntegrity(phi);
-        auto countHost = Kokkos::create_mirror_view(brokenCount_);
-        countHost(0) = ownedBroken;
-        Kokkos::deep_copy(brokenCount_, countHost);
-        if (touched > 0)
-        {
-            Kokkos::deep_copy(rowLostPair_, selected);
-            updateRowsThatLostPairs();
-        }
-    }
+    // Broken pairs: the saved masks (tlsph/solver/PairBreaking.hpp).
+    bool const updatedLagrangian = reference_.updatedLagrangian();
+    if (updatedLagrangian != s.rowLength.empty())
+        throw std::runtime_error(updatedLagrangian ? "the saved state has a reference pair list; this case is "
+                                                     "updated Lagrangian"
+                                                   : "the saved state has no reference pair list; this case is "
+                                                     "total Lagrangian");
+    if (!updatedLagrangian)
+        breaking_.restore(s, savedRows, gid, bodiesHost_, p_, ghosts_, reference_, axisymmetry(), ranks_, onThisRank,
+                          agree);
     exchangeMotion();
     exchangeStressState(false);
     refreshGhostMotion(ghosts_, p_);

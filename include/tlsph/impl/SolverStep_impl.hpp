@@ -8,6 +8,8 @@
 #include <tlsph/step/ForceKick.hpp>
 #include <tlsph/step/KickDrift.hpp>
 #include <tlsph/step/KinematicsStress.hpp>
+#include <tlsph/solver/ReferenceState.hpp>
+#include <tlsph/step/StepDispatch.hpp>
 #include <tlsph/step/StepLaunch.hpp>
 #include <tlsph/step/StepLimit.hpp>
 #include <tlsph/step/TotalLagrangianForce.hpp>
@@ -42,10 +44,10 @@ void Solver<MemorySpace>::kickDrift(double dt, double t, double* maxMove2)
         k.ramp = ramp;
         for (int c = 0; c < 3; ++c)
             k.bodyForce[c] = settings_.bodyForce[c];
-        if (Dim == 3 && neighbourBlocks_.extent(0) > 0)
+        if (Dim == 3 && packed_.active())
         {
-            k.kinematicsBlocks = neighbourBlocks_.data();
-            k.kinematicsChunkShift = kinematicsChunkShift_;
+            k.kinematicsBlocks = packed_.data();
+            k.kinematicsChunkShift = packed_.chunkShift();
         }
         if (maxMove2)
         {
@@ -57,18 +59,7 @@ void Solver<MemorySpace>::kickDrift(double dt, double t, double* maxMove2)
             stepFor("tlsph::Solver::kickDrift", execution_space(), 0, p_.numOwned, k);
         }
     };
-    switch (settings_.dim)
-    {
-    case 1:
-        launch(std::integral_constant<int, 1>());
-        break;
-    case 2:
-        launch(std::integral_constant<int, 2>());
-        break;
-    default:
-        launch(std::integral_constant<int, 3>());
-        break;
-    }
+    withDimension(settings_.dim, launch);
 }
 
 template <class MemorySpace>
@@ -76,14 +67,15 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt, bool movedBlocks)
 {
     Impl::PhaseTimer<execution_space> t(timers_.kinematicsStress, settings_.timePhases);
     ParticleStress<MemorySpace> stress(p_, bodies_);
-    if (anyUpdatedLagrangian_)
+    auto const& list = reference_.list();
+    if (reference_.updatedLagrangian())
     {
         UpdatedLagrangianKinematicsStress<MemorySpace> k;
-        k.offsets = list_.offsets;
-        k.indices = list_.indices;
-        k.g = grad_.g;
+        k.offsets = list.offsets;
+        k.indices = list.indices;
+        k.g = reference_.gradient().g;
         k.v = p_.v;
-        k.volume = currentVolume_;
+        k.volume = reference_.currentVolume();
         k.F = p_.F;
         k.stress = stress;
         k.flags = flags_;
@@ -91,51 +83,47 @@ void Solver<MemorySpace>::launchKinematicsStress(double dt, bool movedBlocks)
         stepFor("tlsph::Solver::kinematicsStress", execution_space(), 0, p_.numOwned, k);
         return;
     }
-    withKernels(
+    auto const& cohesive = breaking_.cohesive();
+    reference_.withKernels(
+        p_,
         [&](auto const& grad)
         {
             using Gradient = std::decay_t<decltype(grad)>;
-            auto launchWith = [&](auto cohesiveTag)
+            // Bodies without cohesive pairs run the kernel that reads nothing more per pair.
+            withFlag(cohesive.active(), [&](auto cohesiveTag)
             {
                 KinematicsStress<Gradient::dim, Gradient, MemorySpace, decltype(cohesiveTag)::value> k;
-                k.rows = list_.rows();
-                k.indices = list_.indices;
+                k.rows = list.rows();
+                k.indices = list.indices;
                 k.grad = grad;
                 k.u = p_.u;
                 k.v = p_.v;
                 k.F = p_.F;
                 k.stress = stress;
                 k.flags = flags_;
-                k.Q = stressQ_;
-                k.r = stressR_;
+                k.Q = reference_.Q();
+                k.r = reference_.r();
                 k.axisymmetry = axisymmetry();
                 k.dt = dt;
                 if constexpr (decltype(k)::packable)
-                    if (neighbourBlocks_.extent(0) > 0)
+                    if (packed_.active())
                     {
-                        int const first = movedBlocks ? p_.numOwned : 0; // else the kick-drift's
-                        if (first < p_.numTotal())
-                            packKinematicsBlocks(execution_space(), first, p_.numTotal(), p_.X, p_.u, p_.v,
-                                                 neighbourBlocks_, kinematicsChunkShift_);
-                        k.neighbourBlocks = neighbourBlocks_.data();
-                        k.kinematicsChunkShift = kinematicsChunkShift_;
+                        // The blocks the kick-drift did not write.
+                        packed_.packKinematics(movedBlocks ? p_.numOwned : 0, p_.numTotal(), p_.X, p_.u, p_.v);
+                        k.neighbourBlocks = packed_.data();
+                        k.kinematicsChunkShift = packed_.chunkShift();
                     }
                 if constexpr (decltype(cohesiveTag)::value)
                 {
-                    k.phi = cohesive_.phi();
-                    k.dphi = cohesive_.dphi();
-                    k.rowChanged = cohesive_.rowChanged();
-                    k.fractureWork = cohesive_.fractureWork();
+                    k.phi = cohesive.phi();
+                    k.dphi = cohesive.dphi();
+                    k.rowChanged = cohesive.rowChanged();
+                    k.fractureWork = cohesive.fractureWork();
                     k.mass = p_.mass;
                     k.rho0 = p_.rho0;
                 }
                 stepFor("tlsph::Solver::kinematicsStress", execution_space(), 0, p_.numOwned, k);
-            };
-            // Bodies without cohesive pairs run the kernel that reads nothing more per pair.
-            if (cohesive_.active())
-                launchWith(std::true_type());
-            else
-                launchWith(std::false_type());
+            });
         });
 }
 
@@ -191,30 +179,27 @@ void Solver<MemorySpace>::forceKick(double dt, double t, bool kick)
             k.bodyForce[c] = c < Dim ? settings_.bodyForce[c] : 0.0;
         stepFor("tlsph::Solver::forceKick", execution_space(), 0, p_.numOwned, k);
     };
-    if (anyUpdatedLagrangian_)
+    auto const& list = reference_.list();
+    if (reference_.updatedLagrangian())
     {
         UpdatedLagrangianForce<MemorySpace> f;
-        f.offsets = list_.offsets;
-        f.indices = list_.indices;
-        f.g = grad_.g;
+        f.offsets = list.offsets;
+        f.indices = list.indices;
+        f.g = reference_.gradient().g;
         f.P = p_.P;
         f.mass = p_.mass;
         f.rho = p_.rho;
-        switch (settings_.dim)
-        {
-        case 1:
-            launch(UpdatedLagrangianForceOf<1, decltype(f)>{f}, std::integral_constant<int, 1>());
-            break;
-        case 2:
-            launch(UpdatedLagrangianForceOf<2, decltype(f)>{f}, std::integral_constant<int, 2>());
-            break;
-        default:
-            launch(UpdatedLagrangianForceOf<3, decltype(f)>{f}, std::integral_constant<int, 3>());
-            break;
-        }
+        withDimension(settings_.dim,
+                      [&](auto dimTag)
+                      {
+                          constexpr int Dim = decltype(dimTag)::value;
+                          launch(UpdatedLagrangianForceOf<Dim, decltype(f)>{f}, dimTag);
+                      });
         return;
     }
-    withKernels(
+    auto const& cohesive = breaking_.cohesive();
+    reference_.withKernels(
+        p_,
         [&](auto const& grad)
         {
             using Gradient = std::decay_t<decltype(grad)>;
@@ -224,8 +209,8 @@ void Solver<MemorySpace>::forceKick(double dt, double t, bool kick)
                 TotalLagrangianForce<Dim, Gradient, MemorySpace, decltype(axisymmetricTag)::value,
                                      decltype(cohesiveTag)::value>
                     f;
-                f.rows = list_.rows();
-                f.indices = list_.indices;
+                f.rows = list.rows();
+                f.indices = list.indices;
                 f.grad = grad;
                 f.bodies = bodies_;
                 f.body = p_.body;
@@ -233,36 +218,28 @@ void Solver<MemorySpace>::forceKick(double dt, double t, bool kick)
                 f.F = p_.F;
                 f.x = p_.x;
                 f.volume0 = p_.volume0;
-                f.Q = stressQ_;
-                f.r = stressR_;
+                f.Q = reference_.Q();
+                f.r = reference_.r();
                 f.axisymmetry = axisymmetry();
                 f.anyHourglass = anyHourglass_;
-                f.phi = cohesive_.phi();
+                f.phi = cohesive.phi();
                 if constexpr (decltype(f)::packable)
-                    if (neighbourBlocks_.extent(0) > 0)
+                    if (packed_.active())
                     {
-                        packNeighbourBlocks(execution_space(), p_.numOwned, p_.numTotal(), stressQ_, p_.x, p_.X, p_.F,
-                                            anyHourglass_, neighbourBlocks_);
-                        f.neighbourBlocks = neighbourBlocks_.data();
+                        packed_.packForce(p_.numOwned, p_.numTotal(), reference_.Q(), p_.x, p_.X, p_.F, anyHourglass_);
+                        f.neighbourBlocks = packed_.data();
                     }
                 launch(f, std::integral_constant<int, Dim>());
             };
-            auto launchCohesive = [&](auto axisymmetricTag)
-            {
-                if (cohesive_.active())
-                    launchWith(axisymmetricTag, std::true_type());
-                else
-                    launchWith(axisymmetricTag, std::false_type());
-            };
-            if constexpr (Dim == 2)
-            {
-                if (settings_.axisymmetric)
-                {
-                    launchCohesive(std::true_type());
-                    return;
-                }
-            }
-            launchCohesive(std::false_type());
+            // Axisymmetric bodies are 2D: the other dimensions need no axisymmetric kernel.
+            bool const axisymmetric = Dim == 2 && settings_.axisymmetric;
+            withFlag(axisymmetric,
+                     [&](auto axisymmetricTag)
+                     {
+                         if constexpr (Dim == 2 || !decltype(axisymmetricTag)::value)
+                             withFlag(cohesive.active(),
+                                      [&](auto cohesiveTag) { launchWith(axisymmetricTag, cohesiveTag); });
+                     });
         });
 }
 
@@ -338,16 +315,8 @@ void Solver<MemorySpace>::exchangeMotion()
         return;
     // x and v (the detachment rule also reads the pair damage of the rows' neighbours); u = x - X
     // is formed here with the bits of the owner's kick-drift.
-    ranks_.exchange(p_.x, p_.v, anyPairFailure_ ? p_.pairDamage : typename Particles::V::Scalar());
-    auto x = p_.x;
-    auto X = p_.X;
-    auto u = p_.u;
-    stepFor(
-        "tlsph::Solver::haloDisplacement", execution_space(), p_.numOwned, ghosts_.numSources,
-        KOKKOS_LAMBDA(int i) {
-            for (int c = 0; c < 3; ++c)
-                u(i, c) = x(i, c) - X(i, c);
-        });
+    ranks_.exchange(p_.x, p_.v, breaking_.pairCriteria() ? p_.pairDamage : typename Particles::V::Scalar());
+    formDisplacement(p_, p_.numOwned, ghosts_.numSources);
 }
 
 template <class MemorySpace>
@@ -359,26 +328,10 @@ void Solver<MemorySpace>::exchangeStressState(bool flagFailures)
     // Q and r (the factored force of recomputed gradients), the failure flags (pairs of failed
     // particles break) and the Cauchy stress (the pair-stress criteria).
     using Tensor = typename Particles::V::Tensor;
-    ranks_.exchange(p_.P, anyHourglass_ ? p_.F : Tensor(), anyFailureModel_ ? p_.failed : typename Particles::V::Int(),
-                    anyPairFailure_ ? p_.sigma : Tensor(), stressQ_, stressR_);
-    if (haloFailed_.extent(0) == 0)
-        return;
-    // A halo particle that failed in this step's stress update breaks pairs here too: counted
-    // as a failure of this step (StepFlags), as its owner counted it.
-    auto failed = p_.failed;
-    auto before = haloFailed_;
-    auto flags = flags_;
-    int const n = p_.numOwned;
-    stepFor(
-        "tlsph::Solver::haloFailures", execution_space(), 0, int(before.extent(0)),
-        KOKKOS_LAMBDA(int k) {
-            if (failed(n + k) != before(k))
-            {
-                before(k) = failed(n + k);
-                if (flagFailures)
-                    flags.failedNow();
-            }
-        });
+    ranks_.exchange(p_.P, anyHourglass_ ? p_.F : Tensor(),
+                    breaking_.failureModels() ? p_.failed : typename Particles::V::Int(),
+                    breaking_.pairCriteria() ? p_.sigma : Tensor(), reference_.Q(), reference_.r());
+    breaking_.flagHaloFailures(p_, flags_, flagFailures);
 }
 
 template <class MemorySpace>
@@ -399,15 +352,7 @@ template <class MemorySpace>
 void Solver<MemorySpace>::refreshGhostStressState()
 {
     refreshGhostStress(ghosts_, p_);
-    refreshGhostFactors();
-}
-
-template <class MemorySpace>
-void Solver<MemorySpace>::refreshGhostFactors()
-{
-    // The axis of an axisymmetric body is odd for the factors: they carry the radius (R P).
-    if (stressQ_.extent(0) > 0)
-        refreshGhostTensorVector(ghosts_, stressQ_, stressR_, settings_.axisymmetric ? 1 : 0);
+    reference_.refreshGhostFactors(ghosts_, settings_.axisymmetric);
 }
 
 template <class MemorySpace>
@@ -506,19 +451,19 @@ StepStatus Solver<MemorySpace>::step()
         Impl::PhaseTimer<execution_space> t(timers_.halo, settings_.timePhases);
         exchangeMotion();
     }
-    if (anyUpdatedLagrangian_)
+    if (reference_.updatedLagrangian())
     {
         Impl::PhaseTimer<execution_space> t(timers_.neighbors, settings_.timePhases);
-        rebuildUpdatedLagrangian();
+        reference_.searchCurrent(p_, ghosts_);
     }
     {
         Impl::PhaseTimer<execution_space> t(timers_.ghosts, settings_.timePhases);
         refreshGhostMotion(ghosts_, p_);
     }
-    if (anyPairFailure_) // brittle fracture: before F is formed from the pairs that remain
+    if (breaking_.pairCriteria()) // brittle fracture: before F is formed from the pairs that remain
     {
         Impl::PhaseTimer<execution_space> t(timers_.pairBreaking, settings_.timePhases);
-        breakStretchedPairs();
+        breaking_.breakStretchedPairs(p_, bodies_, ghosts_, reference_, axisymmetry());
     }
     launchKinematicsStress(dt, true);
     {
@@ -529,13 +474,13 @@ StepStatus Solver<MemorySpace>::step()
         Impl::PhaseTimer<execution_space> t(timers_.ghosts, settings_.timePhases);
         refreshGhostStressState();
     }
-    if (anyFailureModel_ && !anyUpdatedLagrangian_)
+    if (breaking_.failureModels() && !reference_.updatedLagrangian())
     {
         // Particles that failed in this stress update lose their pairs before the force. The
         // kernels read the failure count on the device and return at once when it is zero:
         // nothing comes back to the host.
         Impl::PhaseTimer<execution_space> t(timers_.pairBreaking, settings_.timePhases);
-        breakFailedPairs();
+        breaking_.breakFailedPairs(p_, bodies_, flags_, ghosts_, reference_, axisymmetry());
     }
     {
         Impl::PhaseTimer<execution_space> t(timers_.contact, settings_.timePhases);
