@@ -804,147 +804,213 @@ void writeRunSummary(std::string const& dir, DynamicsCase const& c, RunSummary c
 }
 } // namespace
 
-RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
+namespace
 {
-    // Under mpirun every rank runs this: rank 0 writes the files and the lines (RunRanks).
-    RunRanks const ranks(options.alone);
-    std::ostream silent(nullptr);
-    std::ostream& log = !ranks.root() ? silent : options.log ? *options.log : std::cout;
-    SignalGuard signals; // from the start: a signal during the setup stops after the first step
-    auto const c = parseDynamicsCase(root);
-    // The particles: all of them on one rank; on many, each rank its part and what lies near it.
-    CaseParticles whole{ParticleBuilder(c.dim), 0, {}};
+// The particles of a run: all of them on one rank; on many (under mpirun), each rank its part and
+// what lies near it (tlsph/RankParticles.hpp). The one place where the set-up differs by ranks.
+class RunParticles
+{
+  public:
+    RunParticles(DynamicsCase const& c, MemoryLimit const& limit, RunRanks const& ranks)
+        : whole_{ParticleBuilder(c.dim), 0, {}}
+    {
 #ifdef TLSPH_HAVE_MPI
-    RankCaseParticles near;
-    if (ranks.many())
-        near = rankCaseParticles(c, memoryLimit(options.maxMemory), ranks);
-    else
+        if (ranks.many())
+        {
+            near_ = rankCaseParticles(c, limit, ranks);
+            return;
+        }
 #endif
-        whole = buildWholeCase(c, memoryLimit(options.maxMemory));
+        whole_ = buildWholeCase(c, limit);
+    }
+    std::vector<ProbeSelection> const& probes(RunRanks const& ranks) const
+    {
 #ifdef TLSPH_HAVE_MPI
-    std::vector<ProbeSelection> const& probeSelections = ranks.many() ? near.probes : whole.probes;
-#else
-    std::vector<ProbeSelection> const& probeSelections = whole.probes;
+        if (ranks.many())
+            return near_.probes;
 #endif
+        (void)ranks;
+        return whole_.probes;
+    }
+    // The solver of this rank's particles, which it takes over (a set-up error at its body's key).
+    CaseSolver solver(DynamicsCase const& c, RunRanks const& ranks)
+    {
+        return solverOf(c,
+                        [&]()
+                        {
+#ifdef TLSPH_HAVE_MPI
+                            if (ranks.many()) // each rank its part of the particles and its halo
+                            {
+                                auto const part = rankParticles<DeviceMemory>(near_.particles, near_.part,
+                                                                              solverSettings(c), ranks.comm());
+                                near_.particles = ParticleSet<Kokkos::HostSpace>(); // the solver holds its copy
+                                return CaseSolver(part.particles, bodyModels(c), solverSettings(c), part.halo);
+                            }
+#endif
+                            (void)ranks;
+                            auto const all = whole_.particles.build<DeviceMemory>();
+                            whole_.particles = ParticleBuilder(c.dim);
+                            return CaseSolver(all, bodyModels(c), solverSettings(c));
+                        });
+    }
+    // Many ranks: the line that says how the particles were shared (collective); one rank: "".
+    std::string sharing(CaseSolver const& solver, RunRanks const& ranks, long n) const
+    {
+        if (!ranks.many())
+            return {};
+        long const owned = solver.particles().numOwned;
+        long const halo = solver.particles().numGhost;
+        long mostHeld = 0;
+#ifdef TLSPH_HAVE_MPI
+        mostHeld = long(near_.mostHeld);
+#endif
+        // What each rank built: a share of the particles for the cuts, then its part and a 4 h layer.
+        long const held = long(ranks.max(double(mostHeld))), most = long(ranks.max(double(owned)));
+        long const fewest = -long(ranks.max(-double(owned))), widest = long(ranks.max(double(halo)));
+        return fmt::format("{} ranks: {} to {} particles each, halo and mirror particles at most {}; no rank "
+                           "built more than {} of the {} particles\n",
+                           ranks.size(), fewest, most, widest, held, n);
+    }
 
-    // Restart: which checkpoint, and which folder.
-    std::string restartFile;
+  private:
+    CaseParticles whole_;
+#ifdef TLSPH_HAVE_MPI
+    RankCaseParticles near_;
+#endif
+};
+
+// Where a run reads its restart from and writes its outputs.
+struct RunFolder
+{
+    std::string restartFile;      // empty: a new run
+    std::string dir;              // the output folder
+    bool continueInPlace = false; // a restart that writes on in its checkpoint's folder
+};
+
+RunFolder runFolder(RunOptions const& options, RunRanks const& ranks, std::ostream& log)
+{
+    RunFolder f;
     if (!options.restart.empty())
     {
         if (fs::is_directory(options.restart))
         {
             std::vector<std::string> skipped;
-            restartFile = latestCheckpoint(options.restart, &skipped, ranks);
+            f.restartFile = latestCheckpoint(options.restart, &skipped, ranks);
             for (auto const& sk : skipped)
                 say(log, "restart: skipping " + sk + "\n");
-            if (restartFile.empty())
+            if (f.restartFile.empty())
                 throw std::runtime_error("no complete checkpoint in '" + options.restart + "'");
         }
         else
-            restartFile = options.restart;
+            f.restartFile = options.restart;
     }
-    std::string dir = options.output;
-    if (dir.empty())
-        dir = restartFile.empty() ? "output" : fs::absolute(restartFile).parent_path().string();
-    bool const continueInPlace =
-        !restartFile.empty() && fs::exists(dir) &&
-        fs::equivalent(fs::absolute(dir), fs::absolute(restartFile).parent_path());
-    if (!continueInPlace)
-        checkOutputDirectory(dir, options.overwrite);
+    f.dir = options.output;
+    if (f.dir.empty())
+        f.dir = f.restartFile.empty() ? "output" : fs::absolute(f.restartFile).parent_path().string();
+    f.continueInPlace = !f.restartFile.empty() && fs::exists(f.dir) &&
+                        fs::equivalent(fs::absolute(f.dir), fs::absolute(f.restartFile).parent_path());
+    if (!f.continueInPlace)
+        checkOutputDirectory(f.dir, options.overwrite);
+    return f;
+}
 
-    // Everything that can refuse the case happens before the output folder is touched.
-    auto makeSolver = [&]()
+// Rank 0: the output folder made ready (a new one emptied of tlsph's files, or a continued one
+// rid of the checkpoints after the restart step).
+void prepareFolder(RunFolder const& folder, OutputManifest& manifest, long restartStep, bool overwrite,
+                   std::ostream& log)
+{
+    if (folder.continueInPlace)
     {
-#ifdef TLSPH_HAVE_MPI
-        if (ranks.many()) // each rank its part of the particles and its halo (tlsph/RankParticles.hpp)
-        {
-            auto const part = rankParticles<DeviceMemory>(near.particles, near.part, solverSettings(c), ranks.comm());
-            near.particles = ParticleSet<Kokkos::HostSpace>(); // the solver holds its copy
-            return CaseSolver(part.particles, bodyModels(c), solverSettings(c), part.halo);
-        }
-#endif
-        auto const all = whole.particles.build<DeviceMemory>();
-        whole.particles = ParticleBuilder(c.dim);
-        return CaseSolver(all, bodyModels(c), solverSettings(c));
-    };
-    CaseSolver solver = solverOf(c, makeSolver);
-    solver.setPhaseTiming(options.phaseTimers);
-    ProbeReader probes(c, probeSelections, solver, ranks);
-    long const n = ranks.sum(long(std::as_const(solver).particles().numOwned));
-    std::string const physics = casePhysics(root, c);
-
-    double e0 = solver.energy().total();
-    double maxError = 0.0;
-    if (restartFile.empty())
-        checkInitialTimeStep(c, solver, ranks);
-    else
-    {
-        auto const ck = restoreCheckpoint(restartFile, c, physics, n, solver, ranks);
-        e0 = ck.extras.count("initial_energy") ? ck.extras.at("initial_energy") : e0;
-        maxError = ck.extras.count("max_energy_error") ? ck.extras.at("max_energy_error") : 0.0;
-        say(log, fmt::format("restart from {} (step {}, t = {:.6g} s)\n", restartFile,
-                             ck.counters.step, ck.counters.time));
-    }
-
-    // Rank 0 makes, prepares and keeps the folder (the other ranks' guards hold no folder).
-    NewFolderGuard folderGuard(ranks.root() ? dir : std::string());
-    OutputManifest manifest(dir); // rank 0's is the one kept
-    ranks.onRootAgreed([&] {
-        if (continueInPlace)
-        {
-            // Checkpoints after the restart step belong to the abandoned continuation: the rerun
-            // writes them again (and the rotation must not keep them instead of the new ones).
-            std::vector<std::string> later;
-            for (auto const& name : listedCheckpoints(manifest))
-                if (stepInName(name, "checkpoint_", ".h5") > solver.stepCount())
-                {
-                    later.push_back(name);
-                    say(log, "restart: removed " + manifest.path(name) + " (after the restart step)\n");
-                }
-            manifest.remove(later);
-        }
-        else
-            for (auto const& f : prepareOutputDirectory(manifest, options.overwrite))
-                say(log, fmt::format("note: '{}' in the output folder was not written by tlsph and "
-                                     "stays\n",
-                                     f));
-    });
-
-    RunFrames frames(ranks, manifest, c.output.fields, continueInPlace, solver.stepCount(), std::size_t(n));
-    RunTimeSeries series(ranks, manifest, csvHeader(c), continueInPlace, solver.stepCount(), e0, maxError);
-    RunCheckpoints checkpoints(ranks, manifest, c.checkpoint.keep, fs::absolute(c.file).string(), physics);
-
-    // Probe metadata for the plots.
-    ranks.onRootAgreed([&] {
-        nlohmann::json pj = nlohmann::json::array();
-        for (std::size_t k = 0; k < c.probes.size(); ++k)
-        {
-            auto const& p = c.probes[k];
-            nlohmann::json j = {{"name", p.name}, {"quantity", p.quantity}};
-            j["kind"] = p.atPoint ? "nearest particle" : "region average";
-            if (p.expected)
-                j["expected"] = *p.expected;
-            if (p.arrivalFrom)
+        // Checkpoints after the restart step belong to the abandoned continuation: the rerun
+        // writes them again (and the rotation must not keep them instead of the new ones).
+        std::vector<std::string> later;
+        for (auto const& name : listedCheckpoints(manifest))
+            if (stepInName(name, "checkpoint_", ".h5") > restartStep)
             {
-                Point3 at = p.point;
-                if (!p.atPoint)
-                    for (int d = 0; d < 3; ++d)
-                        at[d] = 0.5 * (std::max(p.region.lo[d], -1e300) +
-                                       std::min(p.region.hi[d], 1e300));
-                double dist2 = 0.0;
-                for (int d = 0; d < c.dim; ++d)
-                    dist2 += (at[d] - (*p.arrivalFrom)[d]) * (at[d] - (*p.arrivalFrom)[d]);
-                int const b = probeSelections[k].firstBody;
-                double const cp = pWaveSpeed(c.bodies[b].model);
-                j["arrival_time"] = std::sqrt(dist2) / cp;
-                j["wave_speed"] = cp;
+                later.push_back(name);
+                say(log, "restart: removed " + manifest.path(name) + " (after the restart step)\n");
             }
-            pj.push_back(j);
-        }
-        writeFileAtomically(manifest.path("probes.json"), pj.dump(2) + "\n");
-        manifest.add("probes.json");
-    });
+        manifest.remove(later);
+    }
+    else
+        for (auto const& f : prepareOutputDirectory(manifest, overwrite))
+            say(log, fmt::format("note: '{}' in the output folder was not written by tlsph and stays\n", f));
+}
 
+// probes.json: each probe's name, quantity and kind, and for the plots its expected value and the
+// arrival time of the P wave from the point it names.
+void writeProbesFile(OutputManifest& manifest, DynamicsCase const& c, std::vector<ProbeSelection> const& selections)
+{
+    nlohmann::json pj = nlohmann::json::array();
+    for (std::size_t k = 0; k < c.probes.size(); ++k)
+    {
+        auto const& p = c.probes[k];
+        nlohmann::json j = {{"name", p.name}, {"quantity", p.quantity}};
+        j["kind"] = p.atPoint ? "nearest particle" : "region average";
+        if (p.expected)
+            j["expected"] = *p.expected;
+        if (p.arrivalFrom)
+        {
+            Point3 at = p.point;
+            if (!p.atPoint)
+                for (int d = 0; d < 3; ++d)
+                    at[d] = 0.5 * (std::max(p.region.lo[d], -1e300) + std::min(p.region.hi[d], 1e300));
+            double dist2 = 0.0;
+            for (int d = 0; d < c.dim; ++d)
+                dist2 += (at[d] - (*p.arrivalFrom)[d]) * (at[d] - (*p.arrivalFrom)[d]);
+            int const b = selections[k].firstBody;
+            double const cp = pWaveSpeed(c.bodies[b].model);
+            j["arrival_time"] = std::sqrt(dist2) / cp;
+            j["wave_speed"] = cp;
+        }
+        pj.push_back(j);
+    }
+    writeFileAtomically(manifest.path("probes.json"), pj.dump(2) + "\n");
+    manifest.add("probes.json");
+}
+
+// The message of a step that went wrong: what, where (particle, body, rank) and the last good output.
+std::string instabilityMessage(StepStatus const& st, DynamicsCase const& c, long lastGoodStep)
+{
+    std::string const bodyName = st.body >= 0 && st.body < int(c.bodies.size()) ? c.bodies[st.body].name : "?";
+    std::string what;
+    switch (st.code)
+    {
+    case StepStatus::NotFinite:
+        what = "NaN or Inf in the state";
+        break;
+    case StepStatus::InvertedParticle:
+        what = fmt::format("inverted particle (det F = {:.4g})", st.value);
+        break;
+    case StepStatus::TimeStepCollapse:
+        what = fmt::format("time step collapsed to {:.4g} s", st.value);
+        break;
+    default:
+        what = st.describe();
+    }
+    return fmt::format("run went unstable at step {} (t = {:.6g} s): {}, particle {} (global id {}{}) "
+                       "of body {} '{}'; the last good output is step {}",
+                       st.step, st.time, what, st.particle, st.gid, st.rank >= 0 ? fmt::format(", rank {}", st.rank) : "",
+                       st.body, bodyName, lastGoodStep);
+}
+
+// What a run writes as it steps.
+struct RunWriters
+{
+    ProbeReader& probes;
+    RunFrames& frames;
+    RunTimeSeries& series;
+    RunCheckpoints& checkpoints;
+    RunProgress& progress;
+};
+
+// The loop: steps the solver to the case's end (or its step limit, a signal, an unstable step),
+// writing the time series, the frames and the checkpoints at their intervals, then the final
+// ones. Sets the summary's status, message and exit code; returns false for a simulated kill
+// (options.abortAfterSteps), which writes nothing more.
+bool stepToEnd(DynamicsCase const& c, RunOptions const& options, RunRanks const& ranks, SignalGuard const& signals,
+               RunFolder const& folder, CaseSolver& solver, RunWriters& w, RunSummary& summary)
+{
     // The interval an instant falls in, as a double: t / interval above 2^63 (an interval of
     // 1e-300) overflowed a long, and no frame after the first was written; in double every step
     // falls in a new interval, so a tiny interval writes every step.
@@ -952,95 +1018,42 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
     double lastOutput = index(solver.time(), c.output.interval);
     double lastRow = index(solver.time(), c.output.timeseriesInterval);
     double lastErr = 0.0;
-    if (restartFile.empty())
-    {
-        series.write(solver, probes);
-        frames.write(solver);
-    }
-    series.flush();
-    folderGuard.keep();
-
-    say(log, fmt::format("{}: {} bod{}, {} particles, {}D; output in {}\n", c.file, c.bodies.size(),
-                         c.bodies.size() == 1 ? "y" : "ies", n, c.dim, dir));
-#ifdef TLSPH_HAVE_MPI
-    if (ranks.many())
-    {
-        long const owned = std::as_const(solver).particles().numOwned;
-        long const halo = std::as_const(solver).particles().numGhost;
-        // What each rank built: a share of the particles for the cuts, then its part and a 4 h layer.
-        long const held = long(ranks.max(double(near.mostHeld))), most = long(ranks.max(double(owned)));
-        long const fewest = -long(ranks.max(-double(owned))), widest = long(ranks.max(double(halo)));
-        say(log, fmt::format("{} ranks: {} to {} particles each, halo and mirror particles at most {}; no rank "
-                             "built more than {} of the {} particles\n",
-                             ranks.size(), fewest, most, widest, held, n));
-    }
-#endif
-
-    // Under mpirun a rank's stdout is a terminal of Open MPI's even when mpirun's own is a file: the
-    // line-per-tenth form there.
-    bool const terminal =
-        !ranks.many() && options.progress && isatty(fileno(stdout)) && options.log == nullptr;
-    RunProgress progress(options.progress && ranks.root(), terminal, log, c.endTime, solver.time());
     long const stepStart = solver.stepCount();
-
-    RunSummary summary;
     summary.status = "finished";
     try
     {
         while (solver.time() < c.endTime && solver.stepCount() < c.maxSteps)
         {
-            if (options.abortAfterSteps >= 0 &&
-                solver.stepCount() - stepStart >= options.abortAfterSteps)
+            if (options.abortAfterSteps >= 0 && solver.stepCount() - stepStart >= options.abortAfterSteps)
             {
-                series.flush();
+                w.series.flush();
                 summary.status = "aborted";
                 summary.steps = solver.stepCount();
-                summary.outputDirectory = dir;
-                return summary; // a simulated kill: nothing else is written
+                summary.outputDirectory = folder.dir;
+                return false; // a simulated kill: nothing else is written
             }
-            StepStatus st = solver.step();
+            StepStatus const st = solver.step();
             if (!st.ok())
             {
-                std::string const bodyName =
-                    st.body >= 0 && st.body < int(c.bodies.size()) ? c.bodies[st.body].name : "?";
                 summary.status = "unstable";
-                std::string what;
-                switch (st.code)
-                {
-                case StepStatus::NotFinite:
-                    what = "NaN or Inf in the state";
-                    break;
-                case StepStatus::InvertedParticle:
-                    what = fmt::format("inverted particle (det F = {:.4g})", st.value);
-                    break;
-                case StepStatus::TimeStepCollapse:
-                    what = fmt::format("time step collapsed to {:.4g} s", st.value);
-                    break;
-                default:
-                    what = st.describe();
-                }
-                summary.message = fmt::format(
-                    "run went unstable at step {} (t = {:.6g} s): {}, particle {} (global id {}{}) "
-                    "of body {} '{}'; the last good output is step {}",
-                    st.step, st.time, what, st.particle, st.gid, st.rank >= 0 ? fmt::format(", rank {}", st.rank) : "",
-                    st.body, bodyName, frames.lastStep());
+                summary.message = instabilityMessage(st, c, w.frames.lastStep());
                 summary.exitCode = 2;
                 break;
             }
             long const step = solver.stepCount();
             if (c.output.timeseriesInterval <= 0.0 || index(solver.time(), c.output.timeseriesInterval) > lastRow)
             {
-                lastErr = series.write(solver, probes);
+                lastErr = w.series.write(solver, w.probes);
                 lastRow = index(solver.time(), c.output.timeseriesInterval);
             }
             if (index(solver.time(), c.output.interval) > lastOutput)
             {
-                frames.write(solver);
+                w.frames.write(solver);
                 lastOutput = index(solver.time(), c.output.interval);
             }
             if (c.checkpoint.interval > 0 && step % c.checkpoint.interval == 0)
-                checkpoints.write(solver, frames, series);
-            progress.show(solver, lastErr, false);
+                w.checkpoints.write(solver, w.frames, w.series);
+            w.progress.show(solver, lastErr, false);
             // mpirun forwards a signal to every rank, not at the same instant: they agree on it.
             int const sig = ranks.many() ? ranks.max(signals.received()) : signals.received();
             if (sig != 0)
@@ -1048,8 +1061,7 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
                 summary.status = "interrupted";
                 summary.exitCode = 128 + sig;
                 summary.message = fmt::format("interrupted by {} at step {} (t = {:.6g} s)",
-                                              sig == SIGINT ? "SIGINT" : "SIGTERM", step,
-                                              solver.time());
+                                              sig == SIGINT ? "SIGINT" : "SIGTERM", step, solver.time());
                 break;
             }
         }
@@ -1057,17 +1069,17 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         {
             if (summary.status == "finished" && solver.time() < c.endTime)
                 summary.status = "max_steps";
-            if (series.lastStep() != solver.stepCount())
-                lastErr = series.write(solver, probes);
-            if (frames.lastStep() != solver.stepCount())
-                frames.write(solver);
-            if (!checkpoints.wrote(solver.stepCount()))
-                checkpoints.write(solver, frames, series);
+            if (w.series.lastStep() != solver.stepCount())
+                lastErr = w.series.write(solver, w.probes);
+            if (w.frames.lastStep() != solver.stepCount())
+                w.frames.write(solver);
+            if (!w.checkpoints.wrote(solver.stepCount()))
+                w.checkpoints.write(solver, w.frames, w.series);
             if (summary.status == "interrupted")
-                summary.message += fmt::format("; wrote {}; resume with: tlsph run {} --restart {}", checkpoints.last(),
-                                               c.file, dir);
+                summary.message += fmt::format("; wrote {}; resume with: tlsph run {} --restart {}",
+                                               w.checkpoints.last(), c.file, folder.dir);
         }
-        series.flush();
+        w.series.flush();
     }
     catch (IoError const& e)
     {
@@ -1076,31 +1088,39 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
         // temporary name, the time series cut back to its last complete row).
         summary.status = "write_failed";
         summary.exitCode = 1;
-        std::string const last = !checkpoints.last().empty() ? checkpoints.last()
-                                 : !restartFile.empty()      ? restartFile
-                                                             : std::string("none");
+        std::string const last = !w.checkpoints.last().empty() ? w.checkpoints.last()
+                                 : !folder.restartFile.empty() ? folder.restartFile
+                                                               : std::string("none");
         summary.message = fmt::format("{}; the last complete checkpoint is {}", e.what(), last);
     }
-    progress.show(solver, lastErr, true);
-    progress.finish();
-    double const elapsed = progress.elapsed();
+    w.progress.show(solver, lastErr, true);
+    w.progress.finish();
+    summary.stepsThisRun = solver.stepCount() - stepStart;
+    return true;
+}
 
+// The end of a run: the summary's numbers (collective), and on rank 0 summary.json, the closing
+// line and the plot of the time series.
+void finishRun(DynamicsCase const& c, RunOptions const& options, RunRanks const& ranks, RunFolder const& folder,
+               CaseSolver const& solver, RunWriters const& w, OutputManifest& manifest, long n, std::ostream& log,
+               RunSummary& summary)
+{
+    double const elapsed = w.progress.elapsed();
     summary.particles = n;
     summary.steps = solver.stepCount();
-    summary.stepsThisRun = solver.stepCount() - stepStart;
     summary.finalTime = solver.time();
     summary.wallTime = elapsed;
     summary.particleStepsPerSecond = elapsed > 0 ? double(n) * summary.stepsThisRun / elapsed : 0.0;
     auto const finalEnergy = solver.energy(); // a collective call
-    summary.energyError = energyError(finalEnergy, series.initialEnergy());
-    summary.maxEnergyError = std::max(series.maxError(), summary.energyError);
-    summary.outputDirectory = dir;
+    summary.energyError = energyError(finalEnergy, w.series.initialEnergy());
+    summary.maxEnergyError = std::max(w.series.maxError(), summary.energyError);
+    summary.outputDirectory = folder.dir;
     if (!ranks.root())
-        return summary;
-
+        return;
     try
     {
-        writeRunSummary(dir, c, summary, n, restartFile, finalEnergy, solver, ranks.size(), frames.count());
+        writeRunSummary(folder.dir, c, summary, n, folder.restartFile, finalEnergy, solver, ranks.size(),
+                        w.frames.count());
         manifest.add("summary.json");
     }
     catch (IoError const& e)
@@ -1109,14 +1129,74 @@ RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
             throw;
         summary.message += fmt::format("; no summary.json either: {}", e.what());
     }
-
-    say(log, fmt::format(
-        "{}: {} steps ({} this run) to t = {:.6g} s in {} ({:.3g} particle-steps/s), energy error "
-        "{:.2e} (max {:.2e})\n",
-        summary.status, summary.steps, summary.stepsThisRun, summary.finalTime, human(elapsed),
-        summary.particleStepsPerSecond, summary.energyError, summary.maxEnergyError));
+    say(log, fmt::format("{}: {} steps ({} this run) to t = {:.6g} s in {} ({:.3g} particle-steps/s), energy error "
+                         "{:.2e} (max {:.2e})\n",
+                         summary.status, summary.steps, summary.stepsThisRun, summary.finalTime, human(elapsed),
+                         summary.particleStepsPerSecond, summary.energyError, summary.maxEnergyError));
     if (c.output.plot && options.plot && summary.status != "interrupted" && summary.status != "write_failed")
         say(log, plotTimeSeries(manifest) + "\n");
+}
+} // namespace
+
+RunSummary runDynamicsCase(CaseNode const& root, RunOptions const& options)
+{
+    // Under mpirun every rank runs this: rank 0 writes the files and the lines (RunRanks).
+    RunRanks const ranks(options.alone);
+    std::ostream silent(nullptr);
+    std::ostream& log = !ranks.root() ? silent : options.log ? *options.log : std::cout;
+    SignalGuard signals; // from the start: a signal during the setup stops after the first step
+    auto const c = parseDynamicsCase(root);
+    RunParticles particles(c, memoryLimit(options.maxMemory), ranks);
+    RunFolder const folder = runFolder(options, ranks, log);
+
+    // Everything that can refuse the case happens before the output folder is touched.
+    CaseSolver solver = particles.solver(c, ranks);
+    solver.setPhaseTiming(options.phaseTimers);
+    auto const& probeSelections = particles.probes(ranks);
+    ProbeReader probes(c, probeSelections, solver, ranks);
+    long const n = ranks.sum(long(std::as_const(solver).particles().numOwned));
+    std::string const physics = casePhysics(root, c);
+    double e0 = solver.energy().total();
+    double maxError = 0.0;
+    if (folder.restartFile.empty())
+        checkInitialTimeStep(c, solver, ranks);
+    else
+    {
+        auto const ck = restoreCheckpoint(folder.restartFile, c, physics, n, solver, ranks);
+        e0 = ck.extras.count("initial_energy") ? ck.extras.at("initial_energy") : e0;
+        maxError = ck.extras.count("max_energy_error") ? ck.extras.at("max_energy_error") : 0.0;
+        say(log, fmt::format("restart from {} (step {}, t = {:.6g} s)\n", folder.restartFile, ck.counters.step,
+                             ck.counters.time));
+    }
+
+    // Rank 0 makes, prepares and keeps the folder (the other ranks' guards hold no folder).
+    NewFolderGuard folderGuard(ranks.root() ? folder.dir : std::string());
+    OutputManifest manifest(folder.dir); // rank 0's is the one kept
+    ranks.onRootAgreed([&] { prepareFolder(folder, manifest, solver.stepCount(), options.overwrite, log); });
+    RunFrames frames(ranks, manifest, c.output.fields, folder.continueInPlace, solver.stepCount(), std::size_t(n));
+    RunTimeSeries series(ranks, manifest, csvHeader(c), folder.continueInPlace, solver.stepCount(), e0, maxError);
+    RunCheckpoints checkpoints(ranks, manifest, c.checkpoint.keep, fs::absolute(c.file).string(), physics);
+    ranks.onRootAgreed([&] { writeProbesFile(manifest, c, probeSelections); });
+    if (folder.restartFile.empty())
+    {
+        series.write(solver, probes);
+        frames.write(solver);
+    }
+    series.flush();
+    folderGuard.keep();
+    say(log, fmt::format("{}: {} bod{}, {} particles, {}D; output in {}\n", c.file, c.bodies.size(),
+                         c.bodies.size() == 1 ? "y" : "ies", n, c.dim, folder.dir));
+    if (std::string const sharing = particles.sharing(solver, ranks, n); !sharing.empty()) // collective
+        say(log, sharing);
+
+    // Under mpirun a rank's stdout is a terminal of Open MPI's even when mpirun's own is a file: the
+    // line-per-tenth form there.
+    bool const terminal = !ranks.many() && options.progress && isatty(fileno(stdout)) && options.log == nullptr;
+    RunProgress progress(options.progress && ranks.root(), terminal, log, c.endTime, solver.time());
+    RunWriters writers{probes, frames, series, checkpoints, progress};
+    RunSummary summary;
+    if (stepToEnd(c, options, ranks, signals, folder, solver, writers, summary))
+        finishRun(c, options, ranks, folder, solver, writers, manifest, n, log, summary);
     return summary;
 }
 
