@@ -14,7 +14,7 @@ namespace tlsph
 {
 double partitionWeight(DynamicsCase const& c, int body)
 {
-    return std::round(estimateBodySize(c.bodies[std::size_t(body)], c.dim).pairsPerParticle);
+    return std::round(estimateBodySize(c, std::size_t(body)).pairsPerParticle);
 }
 
 BisectionTree caseBisection(DynamicsCase const& c, ParticleBuilder const& pb, int parts,

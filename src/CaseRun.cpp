@@ -1299,9 +1299,9 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         if (!solver.step().ok())
             break;
     double const perStep = t.seconds() / timed;
-    // Memory: the model of the size guard (estimatedSolverBytes), for the particles and pairs built.
+    // Memory: what this solver allocated, and the runner's host copies of the particles.
     long const ghosts = std::as_const(solver).particles().numGhost;
-    double const memory = estimatedSolverBytes(double(n + ghosts), double(pairs));
+    double const memory = solver.allocatedBytes() + hostCopyBytesPerParticle(c.dim) * double(n + ghosts);
     double frameBytes = double(n) * (8 + 4 + 24);
     for (auto const& f : c.output.fields)
         frameBytes +=
@@ -1325,7 +1325,7 @@ std::string checkDynamicsCase(CaseNode const& root, double maxMemory,
         "  estimated run time: {} on {} thread(s) ({:.3g} s per step, from {} timed steps)\n",
         human(perStep * steps), Kokkos::DefaultExecutionSpace().concurrency(), perStep, timed);
     out += fmt::format(
-        "  estimated memory: {} for the solver state; output: {:.0f} frames of {} ({} in all)\n",
+        "  memory: {} for the solver state and the host's copies; output: {:.0f} frames of {} ({} in all)\n",
         bytes(memory), nFrames, bytes(frameBytes), bytes(frameBytes * nFrames));
     if (c.contact.present)
         out += c.contact.enabled ? "  contact: particle_to_particle penalty\n"

@@ -2,11 +2,15 @@
 // solver will allocate for them, and the refusal of a case that does not fit (CaseModel.hpp).
 #include "CaseModel.hpp"
 #include "CaseSize.hpp"
+#include "CaseSolverTypes.hpp"
 #include "NumberText.hpp"
 
 #include "MeshFill.hpp"
 
 #include <tlsph/Lattice.hpp>
+#include <tlsph/MemorySpaces.hpp>
+#include <tlsph/ParticleBuilder.hpp>
+#include <tlsph/solver/SolverBytes.hpp>
 
 #include <fmt/format.h>
 
@@ -52,18 +56,6 @@ double latticeNeighbours(int dim, double hFactor)
     return count;
 }
 
-// Memory per particle and per reference pair: the arrays the solver allocates
-// (Solver::allocatedBytes, which tlsph_perf prints), plus the host copies a run makes. On the host
-// the step reads a stored kernel slope (tlsph/PairGradient.hpp): per pair 28 B (neighbour index
-// 4 B, slope 8 B, hourglass weight 8 B, and the reverse-pair index 8 B while the setup cuts the
-// pre-cracks); per particle about 840 B of solver arrays (measured: 1908 B at 53.6 pairs with
-// hourglass control, 64,000 particles), the gid-ordered host copy each output frame and
-// checkpoint makes of the particle fields (about 500 B) and the host-side ParticleBuilder
-// (104 B). A GPU build recomputes the slope: 4 B per pair, 830 B per particle (1050 B measured at
-// 53.6 pairs). Not counted: contact search lists, mirror particles, temporaries of the neighbour
-// build and HDF5 buffers, so this is an estimate, not a bound.
-constexpr double bytesPerParticleBase = 1450.0;
-constexpr double bytesPerPair = 28.0;
 // The mesh fill (MeshFill.cpp) keeps, per lattice line along x, a CSR offset (8 B) and a vector
 // of crossings (24 B): two small meshes far apart in y and z make many lines and few particles.
 constexpr double fillBytesPerLine = 32.0;
@@ -76,16 +68,36 @@ std::string formatCount(double n)
 }
 } // namespace
 
-double estimatedSolverBytes(double particles, double pairs)
+double hostCopyBytesPerParticle(int dim)
 {
-    return particles * bytesPerParticleBase + pairs * bytesPerPair;
+    // The gid-ordered copy of the particle fields that each output frame and checkpoint makes,
+    // and the ParticleBuilder that makes the particles.
+    double bytes = 0.0;
+    ParticleSet<Kokkos::HostSpace> const fields;
+    ParticleSet<Kokkos::HostSpace>::forEachField(
+        [&](char const*, auto const& v) { bytes += double(std::decay_t<decltype(v)>::required_allocation_size(8)) / 8.0; },
+        fields);
+    ParticleBuilder const pb(dim);
+    auto entry = [](auto const& v) { return double(sizeof(typename std::decay_t<decltype(v)>::value_type)); };
+    return bytes + entry(pb.X) + entry(pb.v) + entry(pb.prescribedV) + entry(pb.mass) + entry(pb.rho0) + entry(pb.h) +
+           entry(pb.body) + entry(pb.constraint) + entry(pb.gid) + entry(pb.line);
 }
 
-BodySize estimateBodySize(CaseBody const& b, int dim)
+SolverBytes runBytes(DynamicsCase const& c)
 {
+    SolverBytes r = solverBytes<DeviceMemorySpace>(solverSettings(c), bodyModels(c));
+    r.perParticle += hostCopyBytesPerParticle(c.dim);
+    return r;
+}
+
+BodySize estimateBodySize(DynamicsCase const& c, std::size_t body)
+{
+    CaseBody const& b = c.bodies[body];
+    int const dim = c.dim;
     BodySize s;
     s.pairsPerParticle = latticeNeighbours(dim, b.hFactor);
-    s.bytesPerParticle = bytesPerParticleBase + bytesPerPair * s.pairsPerParticle;
+    SolverBytes const bytes = runBytes(c);
+    s.bytesPerParticle = bytes.perParticle + bytes.perPair * s.pairsPerParticle;
     std::string const at = fmt::format(" at spacing {:.4g} m", b.spacing);
     if (b.shape == "file")
     {
@@ -131,7 +143,7 @@ void checkCaseSize(DynamicsCase const& c, MemoryLimit const& limit, int ranks)
     std::size_t largest = 0;
     for (std::size_t b = 0; b < c.bodies.size(); ++b)
     {
-        sizes.push_back(estimateBodySize(c.bodies[b], c.dim));
+        sizes.push_back(estimateBodySize(c, b));
         auto const& s = sizes.back();
         particles += s.particles;
         pairs += s.particles * s.pairsPerParticle;

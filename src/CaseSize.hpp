@@ -3,6 +3,8 @@
 #include "CaseModel.hpp"
 #include "MemoryLimit.hpp"
 
+#include <tlsph/solver/SolverBytes.hpp>
+
 #include <string>
 
 namespace tlsph
@@ -19,10 +21,14 @@ struct BodySize
     double fillBytes = 0.0; // a mesh body's fill, before any particle exists (MeshFill.hpp)
     std::string shape; // for messages: "a box of 1 x 0.5 m at spacing 0.001 m"
 };
-BodySize estimateBodySize(CaseBody const& b, int dim);
-// The memory model behind BodySize for a built case: particles (mirror particles included) and
-// reference pairs [bytes].
-double estimatedSolverBytes(double particles, double pairs);
+BodySize estimateBodySize(DynamicsCase const& c, std::size_t body);
+// The memory model behind BodySize: what a run of this case allocates per particle and per
+// reference pair, the solver's arrays (tlsph/solver/SolverBytes.hpp, for the run's memory space)
+// and the runner's host copies.
+SolverBytes runBytes(DynamicsCase const& c);
+// Of which the runner's host copies per particle: the particle fields' gid-ordered copy of an
+// output frame or checkpoint, and the ParticleBuilder.
+double hostCopyBytesPerParticle(int dim);
 
 // Refuses a case whose bodies need more particles or particle pairs than the 32-bit indices
 // address, or more memory than `limit`; the error names the largest body's `spacing` line (a

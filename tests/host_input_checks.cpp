@@ -7,6 +7,7 @@
 #include "MemoryLimit.hpp"
 
 #include <tlsph/Lattice.hpp>
+#include <tlsph/MemorySpaces.hpp>
 
 #include "HostRunHelpers.hpp"
 
@@ -115,12 +116,19 @@ TEST(InputChecks, BodySizeIsEstimatedFromShapeAndSpacing)
                        "  - {name: ball, shape: sphere, center: [1, 0, 0], radius: 0.01,\n"
                        "     spacing: 0.001, material: steel_elastic, h_factor: 1.5}\n"
                        "time: {end_time: 1.0e-6}\n")));
-    auto const box = tlsph::estimateBodySize(c.bodies[0], 3);
+    auto const box = tlsph::estimateBodySize(c, 0);
     EXPECT_EQ(box.latticePoints, 6000.0);
     EXPECT_EQ(box.particles, 6000.0);
     EXPECT_EQ(box.pairsPerParticle, 57.0); // |k| <= 2.4 on the integer lattice
-    EXPECT_NEAR(box.bytesPerParticle, 1450.0 + 57.0 * 28.0, 1e-9); // src/CaseModel.cpp: 1450 B + 28 B per pair
-    auto const ball = tlsph::estimateBodySize(c.bodies[1], 3);
+    // The memory model (src/CaseSize.cpp: runBytes; its solver part is held equal to what the solver
+    // allocates by SolverBytes.TheEstimateIsWhatTheSolverAllocates): per particle and per pair.
+    auto const model = tlsph::runBytes(c);
+    EXPECT_DOUBLE_EQ(box.bytesPerParticle, model.perParticle + 57.0 * model.perPair);
+    // By hand, an elastic total Lagrangian body: a pair is its neighbour index (4 B) and, where the
+    // step reads a stored kernel (the host), its kernel slope (8 B).
+    bool const host = Kokkos::SpaceAccessibility<Kokkos::HostSpace, tlsph::DeviceMemorySpace::memory_space>::accessible;
+    EXPECT_EQ(model.perPair, host ? 12.0 : 4.0);
+    auto const ball = tlsph::estimateBodySize(c, 1);
     EXPECT_EQ(ball.latticePoints, 8000.0); // its bounding box
     EXPECT_NEAR(ball.particles, 8000.0 * 3.14159265358979 / 6.0, 1e-6);
     EXPECT_EQ(ball.pairsPerParticle, 123.0); // |k| <= 3
@@ -134,7 +142,9 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
 {
     auto const file = writeFile("bar10000.yaml", barCase(10000));
     auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(file));
-    // 10000 particles x (1450 B + 5 pairs x 28 B) = 15.9 MB = 15.2 MiB.
+    // 10000 particles x (per particle + 5 pairs x per pair) of the memory model (runBytes).
+    auto const model = tlsph::runBytes(c);
+    std::string const needed = tlsph::formatBytes(10000.0 * (model.perParticle + 5.0 * model.perPair));
     try
     {
         tlsph::buildParticles(c, {1.0e6, "a test limit"});
@@ -145,7 +155,7 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
         std::string const m = e.what();
         EXPECT_EQ(m.rfind(file +
                               ":8:14: key 'bodies[0].spacing': body 'bar' would have about 1e+04 "
-                              "particles (a box of 10 m at spacing 0.001 m) needing about 15.2 MiB",
+                              "particles (a box of 10 m at spacing 0.001 m) needing about " + needed,
                           0),
                   0u)
             << m;
@@ -161,7 +171,7 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
                                                "     spacing: 0.001, material: steel_elastic}\n"
                                                "time: {end_time: 1.0e-6}\n");
     auto const two = tlsph::parseDynamicsCase(tlsph::CaseNode::load(csvCase));
-    EXPECT_EQ(tlsph::estimateBodySize(two.bodies[0], 1).particles, 2.0);
+    EXPECT_EQ(tlsph::estimateBodySize(two, 0).particles, 2.0);
     try
     {
         tlsph::buildParticles(two, {1000.0, "a test limit"});
@@ -179,7 +189,7 @@ TEST(InputChecks, MemoryLimitRefusesBeforeAllocating)
 
     std::string out, err;
     EXPECT_EQ(command("check " + file + " --max-memory 1M", out, err), 1);
-    EXPECT_NE(err.find("15.2 MiB"), std::string::npos) << err;
+    EXPECT_NE(err.find("needing about " + needed), std::string::npos) << err;
     EXPECT_NE(err.find("the limit --max-memory gives"), std::string::npos) << err;
     EXPECT_EQ(command("check " + file + " --max-memory 1G", out, err), 0) << err;
     EXPECT_EQ(command("check " + file + " --max-memory 1Q", out, err), 1);
@@ -223,7 +233,7 @@ TEST(InputChecks, AMeshFillThatNeedsMoreThanTheLimitIsRefusedAtTheSpacing)
                                                   "     spacing: 0.001, material: steel_elastic}\n"
                                                   "time: {end_time: 1.0e-6}\n");
     auto const c = tlsph::parseDynamicsCase(tlsph::CaseNode::load(file));
-    auto const size = tlsph::estimateBodySize(c.bodies[0], 3);
+    auto const size = tlsph::estimateBodySize(c, 0);
     EXPECT_NEAR(size.particles, 2.0, 1e-4); // the bounding box is 1 mm x (0.999 + 0.001 m)^2
     EXPECT_NEAR(size.fillBytes, 1000.0 * 1000.0 * 32.0, 1e-6);
     try
