@@ -1,7 +1,7 @@
 file(GLOB TLSPH_PERF_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(TLSPH_PERF_SOURCES)
   add_executable(tlsph_perf ${TLSPH_PERF_SOURCES})
-  target_link_libraries(tlsph_perf PRIVATE tlsph fmt::fmt)
+  target_link_libraries(tlsph_perf PRIVATE tlsph Kokkos::kokkoskernels fmt::fmt)
   target_include_directories(tlsph_perf PRIVATE ${PROJECT_SOURCE_DIR}/src)
   target_compile_options(tlsph_perf PRIVATE ${TLSPH_WARNINGS})
 endif()

@@ -32,6 +32,7 @@
 #include "OutputHdf5.hpp"
 #include "RunRanks.hpp"
 
+#include <tlsph/BatchedLUInverse.hpp>
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/Lattice.hpp>
 #ifdef TLSPH_HAVE_MPI
@@ -368,23 +369,26 @@ void runOne(long target, int steps, tlsph::PairGradientSource source, Problem pr
     // The corrected-gradient precomputation, timed with both inverses: what recomputing it every
     // step (instead of storing g per pair) would add to the step.
     double gradientTime[2];
-    for (int method = 0; method < 2; ++method)
+    auto timeGradient = [&](auto inverseTag)
     {
+        using Inverse = decltype(inverseTag);
         tlsph::GradientOptions opt;
         opt.dim = 3;
         opt.correction = tlsph::Correction::TotalLagrangian;
-        opt.inverse = method == 0 ? tlsph::InverseMethod::ClosedForm : tlsph::InverseMethod::BatchedLU;
         auto const& q = solver.particles();
-        auto cg = tlsph::computeCorrectedGradient(ExecSpace(), solver.referenceList(), q.X, q.volume0, q.h,
-                                                  opt); // warm-up
+        auto cg = tlsph::computeCorrectedGradient<Inverse>(ExecSpace(), solver.referenceList(), q.X, q.volume0, q.h,
+                                                           opt); // warm-up
         ExecSpace().fence();
         Kokkos::Timer tg;
         for (int rep = 0; rep < 3; ++rep)
-            tlsph::updateCorrectedGradient(ExecSpace(), solver.referenceList(), q.X, q.volume0, q.h, opt, cg,
-                                           Kokkos::View<int const*, tlsph::Solver<MemSpace>::device_type>(), false);
+            tlsph::updateCorrectedGradient<Inverse>(ExecSpace(), solver.referenceList(), q.X, q.volume0, q.h, opt, cg,
+                                                    Kokkos::View<int const*, tlsph::Solver<MemSpace>::device_type>(),
+                                                    false);
         ExecSpace().fence();
-        gradientTime[method] = tg.seconds() / 3;
-    }
+        return tg.seconds() / 3;
+    };
+    gradientTime[0] = timeGradient(tlsph::ClosedFormInverse());
+    gradientTime[1] = timeGradient(tlsph::BatchedLUInverse());
 
     double const mem = solver.allocatedBytes(); // every view the solver holds
     // Streaming traffic model per step (perf/LOG.md, "A model of the step on a GPU"): per pair

@@ -5,7 +5,7 @@ add_library(tlsph::tlsph ALIAS tlsph)
 target_include_directories(tlsph PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(tlsph PUBLIC Kokkos::kokkos Kokkos::kokkoskernels
+target_link_libraries(tlsph PUBLIC Kokkos::kokkos
   PRIVATE hdf5::hdf5 yaml-cpp fmt::fmt nlohmann_json::nlohmann_json)
 target_compile_options(tlsph PRIVATE ${TLSPH_WARNINGS})
 if(TLSPH_HAVE_MPI)

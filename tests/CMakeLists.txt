@@ -37,7 +37,9 @@ foreach(backend ${TLSPH_TEST_BACKENDS})
   endforeach()
   add_executable(tlsph_tests_${backend} ${sources})
   target_include_directories(tlsph_tests_${backend} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(tlsph_tests_${backend} PRIVATE tlsph GTest::gtest)
+  # Kokkos Kernels: the independent implementations the tests compare with (BatchedLUInverse,
+  # GradientOperator); the library itself does not use it.
+  target_link_libraries(tlsph_tests_${backend} PRIVATE tlsph Kokkos::kokkoskernels GTest::gtest)
   target_compile_definitions(tlsph_tests_${backend} PRIVATE TLSPH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_compile_options(tlsph_tests_${backend} PRIVATE ${TLSPH_WARNINGS})
 endforeach()

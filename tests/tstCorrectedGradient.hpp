@@ -1,6 +1,8 @@
 #include "CorrectionSetup.hpp"
 #include "TestHelpers.hpp"
 
+#include <tlsph/BatchedLUInverse.hpp>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -204,8 +206,7 @@ TEST(TLSPH_SUITE(CorrectedGradient), KokkosBatchedInverseMatchesClosedForm)
         opt.dim = dim;
         opt.correction = Correction::TotalLagrangian;
         auto a = tlsph::computeCorrectedGradient(ExecSpace(), c.list, c.x, c.volume, c.h, opt);
-        opt.inverse = tlsph::InverseMethod::BatchedLU;
-        auto b = tlsph::computeCorrectedGradient(ExecSpace(), c.list, c.x, c.volume, c.h, opt);
+        auto b = tlsph::computeCorrectedGradient<tlsph::BatchedLUInverse>(ExecSpace(), c.list, c.x, c.volume, c.h, opt);
         auto ga = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), a.g);
         auto gb = Kokkos::create_mirror_view_and_copy(Kokkos::HostSpace(), b.g);
         double diff = 0, scale = 0;

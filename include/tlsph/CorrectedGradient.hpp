@@ -18,12 +18,9 @@
 #include <tlsph/SmallMatrix.hpp>
 #include <tlsph/SmoothingKernel.hpp>
 
-#include <KokkosBatched_InverseLU_Decl.hpp>
-#include <algorithm>
-#include <KokkosBatched_LU_Decl.hpp>
-#include <KokkosBatched_LU_Serial_Impl.hpp>
-#include <KokkosBatched_SolveLU_Decl.hpp>
 #include <Kokkos_Core.hpp>
+
+#include <algorithm>
 
 namespace tlsph
 {
@@ -48,22 +45,12 @@ struct CorrectedGradient
     Kokkos::View<int*, MemorySpace> status;       // per row: RowStatus
 };
 
-// How the moment matrix is inverted: the closed-form adjugate (default: measured faster, see
-// perf/LOG.md) or Kokkos Kernels' batched serial LU (KokkosBatched), kept as an independent
-// implementation and test oracle.
-enum class InverseMethod
-{
-    ClosedForm,
-    BatchedLU
-};
-
 struct GradientOptions
 {
     KernelType kernel = KernelType::CubicSpline;
     int dim = 3;
     Correction correction = Correction::TotalLagrangian;
     double singularTolerance = 1e-8;
-    InverseMethod inverse = InverseMethod::ClosedForm;
 };
 
 namespace Impl
@@ -89,40 +76,23 @@ KOKKOS_INLINE_FUNCTION double invertActiveBlock(Mat3 m, int dim, Mat3& inv)
         inv = inverse(m, d);
     return normalised;
 }
+} // namespace Impl
 
-// The same inverse through KokkosBatched: LU factorisation of the active block, then its inverse.
-KOKKOS_INLINE_FUNCTION double invertActiveBlockBatched(Mat3 const& m, int activeDim, Mat3& inv)
+// How the moment matrix is inverted: a policy with invert(M, dim, inv) returning the normalised
+// determinant (above). The closed-form adjugate is the solver's (measured faster: perf/LOG.md);
+// tlsph/BatchedLUInverse.hpp holds Kokkos Kernels' batched LU as an independent implementation
+// and test oracle.
+struct ClosedFormInverse
 {
-    int const dim = activeDim < 1 ? 1 : (activeDim > 3 ? 3 : activeDim); // lets the compiler see <= 3
-    double a[9], work[9];
-    for (int r = 0; r < dim; ++r)
-        for (int c = 0; c < dim; ++c)
-            a[r * dim + c] = m(r, c);
-    double scale = 0.0;
-    for (int k = 0; k < dim * dim; ++k)
-        scale += a[k] * a[k];
-    scale = math::sqrt(scale / dim);
-    Kokkos::View<double**, Kokkos::LayoutRight, Kokkos::AnonymousSpace> A(a, dim, dim);
-    Kokkos::View<double*, Kokkos::LayoutRight, Kokkos::AnonymousSpace> W(work, dim * dim);
-    KokkosBatched::SerialLU<KokkosBatched::Algo::LU::Unblocked>::invoke(A);
-    double d = 1.0, s = 1.0;
-    for (int k = 0; k < dim; ++k)
+    KOKKOS_INLINE_FUNCTION static double invert(Mat3 const& m, int dim, Mat3& inv)
     {
-        d *= A(k, k); // no pivoting: det = product of U's diagonal
-        s *= scale;
+        return Impl::invertActiveBlock(m, dim, inv);
     }
-    double const normalised = s > 0.0 ? d / s : 0.0;
-    if (!(math::fabs(normalised) > 0.0) || !math::isfinite(normalised))
-        return 0.0;
-    KokkosBatched::SerialInverseLU<KokkosBatched::Algo::InverseLU::Unblocked>::invoke(A, W);
-    inv = Mat3::identity();
-    for (int r = 0; r < dim; ++r)
-        for (int c = 0; c < dim; ++c)
-            inv(r, c) = A(r, c);
-    return normalised;
-}
+};
 
-template <class PositionView, class VolumeView, class HView>
+namespace Impl
+{
+template <class PositionView, class VolumeView, class HView, class Inverse>
 struct CorrectedGradientFunctor
 {
     using device_type = typename PositionView::device_type;
@@ -241,9 +211,7 @@ struct CorrectedGradientFunctor
             else
             {
                 Mat3 inv = Mat3::identity();
-                double const nd = opt.inverse == InverseMethod::BatchedLU
-                                      ? invertActiveBlockBatched(M, opt.dim, inv)
-                                      : invertActiveBlock(M, opt.dim, inv);
+                double const nd = Inverse::invert(M, opt.dim, inv);
                 if (math::fabs(nd) > opt.singularTolerance && math::isfinite(nd))
                     Bi = inv;
                 else
@@ -288,7 +256,8 @@ struct CorrectedGradientFunctor
 // Recomputes rows (those `selected` marks with 1, all when it is empty) in place, e.g. after pairs
 // broke (a broken pair's index is -1 - J). With frozenShepard, TotalLagrangian keeps its
 // reference-configuration C_I. bodyOptions (with body): each row's body's options, else `opt`.
-template <class ExecutionSpace, class PositionView, class VolumeView, class HView>
+template <class Inverse = ClosedFormInverse, class ExecutionSpace, class PositionView, class VolumeView,
+          class HView>
 void updateCorrectedGradient(ExecutionSpace const& space,
                              NeighborList<typename PositionView::device_type> const& list,
                              PositionView const& x, VolumeView const& volume, HView const& h,
@@ -299,7 +268,7 @@ void updateCorrectedGradient(ExecutionSpace const& space,
                              Kokkos::View<GradientOptions const*, typename PositionView::device_type> bodyOptions = {},
                              Kokkos::View<int const*, typename PositionView::device_type> body = {})
 {
-    Impl::CorrectedGradientFunctor<PositionView, VolumeView, HView> f;
+    Impl::CorrectedGradientFunctor<PositionView, VolumeView, HView, Inverse> f;
     f.rows = list.rows();
     f.indices = list.indices;
     f.x = x;
@@ -339,7 +308,8 @@ CorrectedGradient<MemorySpace> allocateCorrectedGradient(Correction c, long rows
 // Allocates and fills the corrected gradient for every row of `list` (a broken pair's index is
 // -1 - J).
 //   x: positions (reference for TL); volume: V_J; h: smoothing length per particle.
-template <class ExecutionSpace, class PositionView, class VolumeView, class HView>
+template <class Inverse = ClosedFormInverse, class ExecutionSpace, class PositionView, class VolumeView,
+          class HView>
 CorrectedGradient<typename PositionView::device_type>
 computeCorrectedGradient(ExecutionSpace const& space,
                          NeighborList<typename PositionView::device_type> const& list,
@@ -349,7 +319,7 @@ computeCorrectedGradient(ExecutionSpace const& space,
     using MemorySpace = typename PositionView::device_type;
     static_assert(accessible<ExecutionSpace, MemorySpace>(), "data not accessible from the space");
     auto out = allocateCorrectedGradient<MemorySpace>(opt.correction, list.numRows(), list.numPairs(), true);
-    updateCorrectedGradient(space, list, x, volume, h, opt, out, Kokkos::View<int const*, MemorySpace>(), false);
+    updateCorrectedGradient<Inverse>(space, list, x, volume, h, opt, out, Kokkos::View<int const*, MemorySpace>(), false);
     return out;
 }
 

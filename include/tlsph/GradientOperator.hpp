@@ -3,7 +3,8 @@
 // component a of <grad f>_I = - sum_J V_J (f_J - f_I) g_IJ,a  =  sum_J G^a_IJ f_J, with
 //   G^a_IJ = - V_J g_IJ,a  (J != I),   G^a_II = sum_{J != I} V_J g_IJ,a.
 // An independent implementation of the hand-written CSR gather (tlsph/FieldGradient.hpp), and a
-// way to hand the operator to sparse linear algebra (implicit solvers, spectral analysis).
+// way to hand the operator to sparse linear algebra (implicit solvers, spectral analysis). Needs
+// Kokkos Kernels (link Kokkos::kokkoskernels); the tlsph library itself does not.
 #include <tlsph/CorrectedGradient.hpp>
 
 #include <KokkosSparse_CrsMatrix.hpp>
