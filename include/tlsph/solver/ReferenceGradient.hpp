@@ -59,12 +59,7 @@ class ReferenceGradient
         Kokkos::deep_copy(options_, m);
         correction_ = bodies.empty() ? Correction::None : bodies[0].correction;
         int const nt = p.numTotal();
-        radius_ = Scalar("tlsph::Solver::radius", nt);
-        auto radius = radius_;
-        auto h = p.h;
-        Kokkos::parallel_for(
-            "tlsph::Solver::setup::radius", Kokkos::RangePolicy<execution_space>(execution_space(), 0, nt),
-            KOKKOS_LAMBDA(int i) { radius(i) = 2.0 * h(i); });
+        setSearchRadius(p);
         if (!updatedLagrangian)
         {
             A_ = typename Views<MemorySpace>::Tensor("tlsph::Solver::rowA", nt);
@@ -75,6 +70,19 @@ class ReferenceGradient
             c_ = typename Views<MemorySpace>::Vector("tlsph::Solver::rowC", withShepard);
             r_ = typename Views<MemorySpace>::Vector("tlsph::Solver::stressR", withShepard);
         }
+    }
+
+    // The search radius 2 h of every particle (a kernel's support). A member of its own: a CUDA
+    // device lambda cannot live in a constructor.
+    void setSearchRadius(Particles const& p)
+    {
+        int const nt = p.numTotal();
+        radius_ = Scalar("tlsph::Solver::radius", nt);
+        auto radius = radius_;
+        auto h = p.h;
+        Kokkos::parallel_for(
+            "tlsph::Solver::setup::radius", Kokkos::RangePolicy<execution_space>(execution_space(), 0, nt),
+            KOKKOS_LAMBDA(int i) { radius(i) = 2.0 * h(i); });
     }
 
     // Total Lagrangian: the reference list of the first `rows` particles from X, each row sorted

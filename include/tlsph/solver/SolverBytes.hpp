@@ -23,7 +23,8 @@ namespace tlsph
 struct SolverBytes
 {
     double perParticle = 0.0; // per owned particle
-    double perPair = 0.0;     // per reference pair (the list's slots)
+    double perPair = 0.0;     // per reference pair: per slot of the list, where a sliced list
+                              // pads each slice of rows to its longest row
     double fixed = 0.0;       // per problem (body models, flags, counters)
     double total(double particles, double pairs) const { return fixed + perParticle * particles + perPair * pairs; }
 };
@@ -50,7 +51,9 @@ SolverBytes solverBytes(SolverSettings const& settings, std::vector<BodyModel> c
     if (resolved.pairGradient == PairGradientSource::Automatic)
         resolved.pairGradient = hostLike ? PairGradientSource::Stored : PairGradientSource::Recomputed;
     bool const stored = resolved.pairGradient == PairGradientSource::Stored;
-    int const width = settings.pairSliceWidth > 0 ? settings.pairSliceWidth : hostLike ? 1 : 32;
+    // The reference list's slice width (Solver::pairSliceWidth); an updated Lagrangian search is
+    // never sliced.
+    int const width = updatedLagrangian ? 1 : settings.pairSliceWidth > 0 ? settings.pairSliceWidth : hostLike ? 1 : 32;
 
     SolverBytes s;
     // The particle fields (tlsph/ParticleSet.hpp).
