@@ -1,85 +1,57 @@
 #pragma once
 // Brittle fracture by breaking reference pairs: a body's pair failure criterion, the stretch and
 // the normal stress of a pair, the critical stretch from a fracture energy, and pre-cracks (pairs
-// broken at the start).
+// broken at the start). The measurements behind each rule below: docs/pair-failure.md.
 //
-// A crack is a set of broken pairs of the Total Lagrangian reference neighbour list, as in
-// peridynamics a crack is a set of broken bonds. A pair (I, J) breaks for good
-// - CriticalStretch: when its stretch s = |x_J - x_I| / |X_J - X_I| - 1 exceeds the body's
-//   critical stretch s_c (the bond criterion of peridynamics);
+// A crack is a set of broken pairs of the Total Lagrangian reference list, as in peridynamics a
+// set of broken bonds. A pair (I, J) breaks for good
+// - CriticalStretch: when its stretch s = |x_J - x_I| / |X_J - X_I| - 1 exceeds the body's s_c;
 // - PairStress: when the normal stress along it, n . sigma . n with n = (x_J - x_I) / |x_J - x_I|,
-//   exceeds the body's critical stress at both of its particles (the smaller of the two: the
-//   stress of the last update). This is the maximum principal stress criterion projected on the
-//   pair: a pair breaks across the plane the tension opens.
-// The solver breaks (I, J) and (J, I) in the same step: both rows form the quantities from
-// exactly negated differences (and reflected stresses for mirror particles), so they see the
-// same bits. Both sides of a crack keep their strength: only the pairs across it are lost.
+//   exceeds the body's critical stress at both of its particles (the smaller of the two, of the
+//   last stress update): the maximum principal stress criterion projected on the pair.
+// (I, J) and (J, I) break in the same step: both rows form their quantities from exactly negated
+// differences (reflected stresses for mirror particles), so they see the same bits.
 //
 // What a row that lost pairs keeps (`afterBreak`):
-// - Reference (the default): its corrected gradient of the reference configuration (C_I, B_I and
-//   g_IJ as after the pre-cracks), summed over the pairs it keeps. The row's F then sees only
-//   the relative motion of its intact neighbours, and its gradient stays as well conditioned as
-//   at the start. This is how a broken bond drops out of a peridynamic sum (the bond's
-//   influence function is not renormalised; Silling & Askari 2005) and close to the
-//   pseudo-spring SPH, where a pair's interaction factor (1 intact, 0 broken) multiplies its
-//   kernel terms (Chakraborty & Shaw, "A pseudo-spring based fracture model for SPH simulation
-//   of impact dynamics", Int. J. Impact Eng. 58 (2013); in total Lagrangian SPH: Islam & Peng,
-//   arXiv:1901.08342, 2019).
-// - Recomputed: C_I, B_I and g from the pairs it keeps (what a failed particle's neighbours get
-//   in bodies without a pair criterion). First-order consistent on the remaining pairs, but a
-//   row left with a wedge of neighbours has an ill-conditioned moment matrix: its gradient, and
-//   with it the stiffness the time step does not see, grows without bound. Measured on the
-//   Kalthoff-Winkler plate (cases/kalthoff_winkler): the damage spreads instead of forming a
-//   crack, and the run stops with an inverted particle at 71 us (dx 1 mm); at dx 2 mm the total
-//   energy grew to 40 times the external work.
+// - Reference (the default): its corrected gradient of the reference configuration, summed over
+//   the pairs it keeps, as a broken bond drops out of a peridynamic sum (Silling & Askari 2005)
+//   and as the pseudo-spring SPH's interaction factor (1 intact, 0 broken) multiplies a pair's
+//   kernel terms (Chakraborty & Shaw, Int. J. Impact Eng. 58 (2013); in total Lagrangian SPH:
+//   Islam & Peng, arXiv:1901.08342, 2019);
+// - Recomputed: C_I, B_I and g from the pairs it keeps (what a failed particle's neighbours get in
+//   bodies without a pair criterion): first-order consistent, but ill-conditioned for a row left
+//   with a wedge of neighbours.
 //
-// s_c may be given directly, or derived from the fracture energy G0 (energy per unit crack area)
-// and the kernel support delta = 2h with the bond-based peridynamic relations, which equate G0 to
-// the energy of the bonds that cross a unit area of crack:
+// s_c is given, or derived from the fracture energy G0 and the support delta = 2h with the
+// bond-based peridynamic relations (G0 = the energy of the bonds that cross a unit crack area):
 //   3D:                s_c = sqrt(5 G0 / (9 K delta))          Silling & Askari, Comput. Struct.
 //                                                              83 (2005) 1526, eq. (31)
 //   2D plane stress:   s_c = sqrt(4 pi G0 / (9 E delta))       Ha & Bobaru, Int. J. Fract. 162
 //                                                              (2010) 229, eq. (7)
 //   2D plane strain:   s_c = sqrt(4 pi G0 / (9 E' delta)),  E' = E / (1 - nu^2)
-// tlsph's 2D is plane strain. Its in-plane response is that of plane stress with the plane-strain
-// modulus E' (and nu' = nu / (1 - nu)), and linear fracture mechanics relates the energy release
-// rate to the stress intensity with the same E' (G = K_I^2 / E'), so the plane-stress relation is
-// used with E'. For bond-based peridynamics' own nu = 1/4 this is the plane-strain relation
-// s_c = sqrt(5 pi G0 / (12 E delta)) (micromodulus 48 E / (5 pi delta^3)).
-// The relations are those of bond-based peridynamics; in SPH they give the scale of s_c, not an
-// energy release rate the scheme reproduces exactly (docs/validation.md, cases/kalthoff_winkler).
+// tlsph's 2D is plane strain: its in-plane response is plane stress with E' (and nu / (1 - nu)),
+// and G = K_I^2 / E' in linear fracture mechanics, so the plane-stress relation takes E'. In SPH
+// these give the scale of s_c, not an energy release rate the scheme reproduces exactly.
 //
-// Fracture energy (bodies that keep their reference correction, `cohesive()`): each pair carries
+// Cohesive pairs (bodies that keep their reference correction, `cohesive()`): each pair carries
 // an integrity phi_IJ in [0, 1] (phi_IJ = phi_JI, never increasing) that weights it in every pair
-// sum: F_I = I - sum_J phi_IJ V_J (u_J - u_I) (x) g_IJ, and the force pair terms with the same
-// phi (so the force stays the derivative of the stored energy). phi = 0 is the broken pair. The
-// law is the bilinear bond law of peridynamics, a cohesive softening: the pair's effective stretch
-// phi s grows with s up to the onset s_0 and falls linearly to 0 at s_c,
+// sum, F_I = I - sum_J phi_IJ V_J (u_J - u_I) (x) g_IJ, and in the force's pair terms (the force
+// stays the derivative of the stored energy); phi = 0 is the broken pair. The law is the bilinear
+// bond law (linear-softening cohesive law: Hillerborg, Modeer & Petersson, Cem. Concr. Res. 6
+// (1976) 773; as a bond law: Gerstle, Sau & Silling, Nucl. Eng. Des. 237 (2007) 1250):
 //   phi(s) = 1                                   s <= s_0
 //          = s_0 (s_c - s) / (s (s_c - s_0))     s_0 < s < s_c
 //          = 0                                   s >= s_c
-// (the bond force c phi s is the triangle of the linear-softening cohesive law, Hillerborg,
-// Modeer & Petersson, Cem. Concr. Res. 6 (1976) 773; as a peridynamic bond law: Gerstle, Sau &
-// Silling, Nucl. Eng. Des. 237 (2007) 1250). softeningOnset = s_0 / s_c;
-// 1 is the brittle bond (phi drops from 1 to 0 in the step s passes s_c). The work of one bond
-// to break is c s_0 s_c / 2 against c s_c^2 / 2 for the brittle bond, so a critical stretch from
-// G0 is s_c = s_b / sqrt(onset), s_0 = s_b sqrt(onset) with s_b the brittle relation above
-// (`softenedCriticalStretch`): the same G0 in the peridynamic sum.
-// The rate of F then has a part from phi: Fdot_phi = - sum_J phidot V_J (u_J - u_I) (x) g_IJ.
-// The stress update sees it (the softened pair's share of the stress is released), and its work
-// D = - int V_I P_I : Fdot_phi dt leaves the stored energy: it is the dissipated fracture
-// energy, counted per particle (EnergyBalance::fracture). For a pair stretched along its
-// direction n, -P_I : Fdot_phi is about -phidot V_J |du| |g| n . sigma_I . n: positive when the
-// particles pull along the pair. So a cohesive pair's phi falls only while n . sigma . n > 0 at
-// both of its particles (the pair-stress criterion's normal stress): a pair that the lattice's
-// zero-energy modes stretch past s_c while its particles are compressed along it would release
-// negative energy. Measured on the Kalthoff-Winkler plate with hourglass 0.5 without this rule:
-// D = -1.6 kJ/m at 90 us, and damage spread between the notches (cases/kalthoff_winkler). But a
-// pair across an opened crack can have compressed particles too (the faces ring after the
-// release): with the rule alone a notched strip at dx 0.25 mm never separated. So a pair
-// stretched past 2 s_c (`overstretched`: the crack has opened it) breaks anyway, and the
-// (small, measured) energy its loss may cost is counted in D as it is.
-// Breaks by detachment and by failed particles are not gated (their phi falls at once).
+// softeningOnset = s_0 / s_c (1: brittle). A bond's work to break is c s_0 s_c / 2 against
+// c s_c^2 / 2 brittle, so from G0: s_c = s_b / sqrt(onset), s_0 = s_b sqrt(onset), s_b the brittle
+// relation above (`softenedCriticalStretch`).
+// The rate of F has a part from phi, Fdot_phi = - sum_J phidot V_J (u_J - u_I) (x) g_IJ; its work
+// D = - int V_I P_I : Fdot_phi dt leaves the stored energy as the dissipated fracture energy
+// (EnergyBalance::fracture). For a pair stretched along n, -P_I : Fdot_phi ~ -phidot V_J |du| |g|
+// n . sigma_I . n, positive when the particles pull along the pair: so phi falls only while
+// n . sigma . n > 0 at both particles, except past 2 s_c (`overstretched`: a crack has opened the
+// pair), where it breaks anyway and what its loss costs is counted in D as it is. Breaks by
+// detachment and by failed particles are not gated (their phi falls at once).
 #include <tlsph/KokkosCompat.hpp>
 #include <tlsph/SolverSettings.hpp>
 #include <tlsph/Types.hpp>

@@ -16,8 +16,19 @@
 // Mirror planes, contact and pair failure add their own kernels between these. Energies and
 // momenta are per-particle accumulators summed in a fixed order only when asked for. Every
 // neighbour loop is a gather (sum in registers, one write per particle): no atomics on sums, so
-// a run is bitwise reproducible at any thread count. Updated Lagrangian bodies (conventional SPH,
-// for comparison) search and recompute their gradients every step (tlsph/step/UpdatedLagrangian.hpp).
+// a run is bitwise reproducible at any thread count.
+//
+// The solver composes feature modules (tlsph/solver/), each owning its views, its set-up and its
+// part of the checkpoint: the reference gradient, pair breaking (with the cohesive pairs), the
+// work accounts, the packed pair loops; mirror ghosts (tlsph/MirrorGhosts.hpp) and contact
+// (tlsph/Contact.hpp) beside them. It keeps the particles, the counters and the step's order.
+//
+// Updated Lagrangian bodies (conventional SPH, the paper's Eulerian forms, kept for comparison)
+// run in this solver: the reference-gradient module searches the current neighbours and
+// recomputes g every step, and the kinematics and the force take their own kernels
+// (tlsph/step/UpdatedLagrangian.hpp); everything else (the kick-drift, the stress update, the
+// limits, the outputs, the checkpoint) is shared. A solver of its own would repeat all of that
+// for two kernels. They run on one rank, without mirror planes, pair failure or axisymmetry.
 #include <tlsph/BodyModel.hpp>
 #include <tlsph/Contact.hpp>
 #include <tlsph/CorrectedGradient.hpp>
