@@ -22,6 +22,9 @@ else()
   endforeach()
 endif()
 
+# Every test job stops after this many seconds: a hang fails its job instead of holding CI to its
+# limit (the slowest, unit_OpenMP_2thread, takes about a minute on the 2-core machine).
+set(TLSPH_TEST_TIMEOUT 900 CACHE STRING "seconds after which a unit or host test job fails")
 set(TLSPH_TEST_DATA_DIR ${PROJECT_SOURCE_DIR})
 foreach(backend ${TLSPH_TEST_BACKENDS})
   set(sources ${CMAKE_CURRENT_SOURCE_DIR}/TestMain.cpp)
@@ -50,7 +53,7 @@ foreach(backend ${TLSPH_TEST_BACKENDS})
       add_test(NAME unit_OpenMP_${threads}thread COMMAND tlsph_tests_OpenMP)
       set_tests_properties(unit_OpenMP_${threads}thread PROPERTIES
         ENVIRONMENT "OMP_NUM_THREADS=${threads};OMP_PROC_BIND=false;TLSPH_DETERMINISM_FILE=${CMAKE_CURRENT_BINARY_DIR}/determinism_${threads}.txt"
-        LABELS unit)
+        LABELS unit TIMEOUT ${TLSPH_TEST_TIMEOUT})
       if(threads EQUAL 2)
         set_tests_properties(unit_OpenMP_${threads}thread PROPERTIES RUN_SERIAL TRUE)
       endif()
@@ -59,7 +62,8 @@ foreach(backend ${TLSPH_TEST_BACKENDS})
     add_test(NAME unit_${backend} COMMAND tlsph_tests_${backend})
     # 2 threads each: with PROCESSORS 2, `ctest -j 2` runs it alone (two such jobs on 2 cores spin
     # in each other's OpenMP barriers: 157 s instead of 30 s, once over 7 minutes).
-    set_tests_properties(unit_${backend} PROPERTIES LABELS unit PROCESSORS 2 ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
+    set_tests_properties(unit_${backend} PROPERTIES LABELS unit PROCESSORS 2 TIMEOUT ${TLSPH_TEST_TIMEOUT}
+      ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false")
   endif()
 endforeach()
 
@@ -84,7 +88,8 @@ if(TLSPH_HOST_TESTS)
   endif()
   target_compile_options(tlsph_host_tests PRIVATE ${TLSPH_WARNINGS})
   add_test(NAME host COMMAND tlsph_host_tests)
-  set_tests_properties(host PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS unit PROCESSORS 2)
+  set_tests_properties(host PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;OMP_PROC_BIND=false" LABELS unit PROCESSORS 2
+    TIMEOUT ${TLSPH_TEST_TIMEOUT})
 endif()
 
 # The halo exchange and the solver under MPI: mpirun with 2 and 3 ranks (3 oversubscribe a
