@@ -753,8 +753,8 @@ TEST(CasesRegression, WaveBarReducedNumbersTheReadmePrints)
     double const behind[2][2] = {{9.9999, 10.0006}, {10.0000, 10.0010}};              // [m/s], +-5e-5
     double const sigma[2] = {-460.02, -460.02};                                       // [MPa], +-0.005
     double const reflected[2] = {19.718, 10.002};                                     // [m/s], +-5e-4
-    double const work[2] = {55.39, 67.21};                                            // [kJ], +-0.005
-    double const energyError[2] = {7.6e-4, 0.373};                                    // +-5e-6 / +-5e-4
+    double const work[2] = {55.23, 67.05};                                            // [kJ], +-0.005
+    double const energyError[2] = {4.9e-7, 0.372};                                    // +-5e-9 / +-5e-4
     for (int k = 0; k < 2; ++k)
     {
         SCOPED_TRACE(k == 0 ? "variational" : "difference");
@@ -767,7 +767,7 @@ TEST(CasesRegression, WaveBarReducedNumbersTheReadmePrints)
         EXPECT_NEAR(m[k].vReflected, reflected[k], 5e-4);
         EXPECT_NEAR(m[k].work12 / 1e3, work[k], 5e-3);
         EXPECT_NEAR(m[k].kinternal12 / 1e3, 55.23, 5e-3); // [kJ] kinetic + internal, both forms
-        EXPECT_NEAR(m[k].energyError, energyError[k], k == 0 ? 5e-6 : 5e-4);
+        EXPECT_NEAR(m[k].energyError, energyError[k], k == 0 ? 5e-9 : 5e-4);
         // Theory, both forms (they agree inside the bar): the front speed to 0.1 %, the arrival
         // times to 1 % (the front is smeared over 2h: its midpoint arrives 0.07 us late), the state
         // behind the front to 1e-3 (velocity) and 0.2 % (stress), kinetic + internal energy to the
@@ -781,10 +781,12 @@ TEST(CasesRegression, WaveBarReducedNumbersTheReadmePrints)
         EXPECT_NEAR(m[k].kinternal12 / (rho * c * v0 * v0 * 12e-6), 1.0, 5e-3);
     }
     // The release: the variational form doubles the velocity (to 2 %: 19.72 at this spacing,
-    // 20.002 in the full run) and conserves energy; the difference form does neither.
+    // 20.002 in the full run) and conserves energy, the piston's impulsive start included (the
+    // balance closes to 1e-6: booked as m v0^2 for the 0.5 m v0^2 it gives, it was 3e-3 short);
+    // the difference form does neither.
     EXPECT_NEAR(m[0].vReflected / (2 * v0), 1.0, 0.02);
-    EXPECT_NEAR(m[0].work12 / m[0].kinternal12, 1.0, 5e-3);
-    EXPECT_LT(m[0].energyError, 1e-3);
+    EXPECT_NEAR(m[0].work12 / m[0].kinternal12, 1.0, 1e-5);
+    EXPECT_LT(m[0].energyError, 1e-5);
     EXPECT_NEAR(m[1].vReflected / v0, 1.0, 0.01);
     EXPECT_GT(m[1].work12 / m[1].kinternal12, 1.15); // 21 % more work than the bar receives
     EXPECT_GT(m[1].energyError, 0.1);

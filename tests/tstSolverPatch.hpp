@@ -261,6 +261,40 @@ TEST(TLSPH_SUITE(SolverPatch), CollapsingTimeStepNamesTheLimitingParticle)
 
 namespace
 {
+// A block whose every particle is prescribed the same velocity moves rigidly: no stress, no
+// force, so the constraints' work is exactly the kinetic energy they give it (hand calculation:
+// 0.5 M V^2), whether the velocity jumps to V at the start or ramps to it. The half kicks' works
+// telescope to 0.5 m V^2 per particle (tlsph/step/ConstraintWork.hpp); booked as impulse times
+// the new velocity, the jump gave m V^2 and the ramp the upper sum of its steps.
+TEST(TLSPH_SUITE(SolverPatch), PrescribedVelocitiesDoTheWorkOfTheKineticEnergyTheyGive)
+{
+    for (double ramp : {0.0, 3e-4}) // a ramp over about 9 steps (dt = 3.4e-5 s)
+    {
+        double const dx = 0.1, V = 3.0;
+        ParticleBuilder pb(3);
+        pb.addBody(latticeBox(3, {0, 0, 0}, {0.4, 0.4, 0.4}, dx, 0.0, 1), 0, dx, 1000.0, 1.3);
+        for (std::size_t i = 0; i < pb.size(); ++i)
+            pb.constrain(i, 0b111, {V, -0.5 * V, 0.25 * V});
+        SolverSettings s;
+        s.dim = 3;
+        s.rampTime = ramp;
+        Solver<MemSpace> solver(pb.build<MemSpace>(), {tlsph::test::elasticBody(1000.0, 1e9, 0.3, dx)}, s);
+        StepStatus const st = solver.run(1e-3, 1000);
+        ASSERT_TRUE(st.ok()) << st.describe();
+        double mass = 0.0;
+        auto const m = host(solver.particles().mass);
+        for (int i = 0; i < solver.particles().numOwned; ++i)
+            mass += m(i);
+        double const expected = 0.5 * mass * V * V * (1.0 + 0.25 + 0.0625);
+        auto const e = solver.energy();
+        std::printf("[constraint work] ramp %.0e s, %ld steps: external work %.9g J, kinetic %.9g J, 0.5 M V^2 %.9g J\n",
+                    ramp, solver.stepCount(), e.external, e.kinetic, expected);
+        EXPECT_NEAR(e.kinetic / expected, 1.0, 1e-12);
+        EXPECT_NEAR(e.external / expected, 1.0, 1e-12);
+        EXPECT_LT(std::fabs(e.internal), 1e-12 * expected); // rigid: no strain energy
+    }
+}
+
 TEST(TLSPH_SUITE(SolverPatch), HourglassControlIsZeroForAffineMotionAndItsWorkIsAccounted)
 {
     double const dx = 0.1;

@@ -79,15 +79,14 @@ TEST(TLSPH_SUITE(SolverWaves), ElasticWaveInALaterallyConstrainedBar)
                 expected, 100 * (sum / count / expected - 1));
     EXPECT_NEAR(sum / count / expected, 1.0, 0.03);
 
-    // Energy balance: the piston's work (constraint force times its velocity) equals the kinetic
-    // plus internal energy put into the bar, but for the impulsive start (the piston jumps to v0:
-    // 0.5 m v0^2 per piston particle is lost in the jump, 0.7% here). Analytic: rho c v0^2 t per
-    // unit area.
+    // Energy balance: the piston's work equals the kinetic plus internal energy put into the bar,
+    // its impulsive start included (the jump to v0 does 0.5 m v0^2 on each piston particle, 0.7 %
+    // of the total here: tlsph/step/ConstraintWork.hpp; booked as m v0^2 before, the balance was
+    // short by exactly that). Analytic: rho c v0^2 t per unit area.
     auto const e = solver.energy();
     std::printf("[wave] energy: kinetic + internal %.4g J/m, piston work %.4g J/m, analytic %.4g J/m\n",
                 e.kinetic + e.internal, e.external, rho * c * v0 * v0 * time2 * ny * dx);
-    double const impulsiveStart = 0.5 * (2 * ny) * rho * dx * dx * v0 * v0; // 8 piston particles
-    EXPECT_NEAR((e.kinetic + e.internal + impulsiveStart) / e.external, 1.0, 1e-3);
+    EXPECT_NEAR((e.kinetic + e.internal) / e.external, 1.0, 1e-3);
     EXPECT_NEAR(e.external / (rho * c * v0 * v0 * time2 * ny * dx), 1.0, 0.02);
 }
 

@@ -8,6 +8,7 @@
 // problems (the step's one synchronisation). The force is a parallel_for so that it fills a GPU
 // (a Kokkos 3.4 CUDA range reduction runs at most block-size blocks: 16k to 65k threads).
 #include <tlsph/BodyModel.hpp>
+#include <tlsph/step/ConstraintWork.hpp>
 #include <tlsph/step/StepLimit.hpp>
 
 #include <Kokkos_Core.hpp>
@@ -58,7 +59,7 @@ struct ForceKick
             if (mask & (1 << c))
             {
                 double const target = prescribedV(i, c) * ramp;
-                work += m * (target - free) * target; // see tlsph/step/KickDrift.hpp
+                work += Impl::constraintWork(m, v(i, c), free, target);
                 v(i, c) = target;
             }
             else

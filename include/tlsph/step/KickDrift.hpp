@@ -6,6 +6,7 @@
 // fixed order only when an energy balance is asked for). With contact, it also returns the
 // largest squared move since the last contact search (the Verlet skin test), as a reduction.
 #include <tlsph/Types.hpp>
+#include <tlsph/step/ConstraintWork.hpp>
 #include <tlsph/step/PackedPairSums.hpp>
 
 #include <Kokkos_Core.hpp>
@@ -40,11 +41,7 @@ struct KickDrift
             if (mask & (1 << c))
             {
                 double const target = prescribedV(i, c) * ramp;
-                // Work of the constraint force f_c = m (target - free) / dt on the particle,
-                // which moves at the prescribed velocity: f_c . v dt. (The kinetic-energy jump
-                // 0.5 m (target^2 - free^2) would miss the (dt a)^2 part: 4.8% of the energy
-                // put into a bar by a piston.)
-                work += m * (target - free) * target;
+                work += Impl::constraintWork(m, v(i, c), free, target);
                 vc = target;
             }
             v(i, c) = vc;
