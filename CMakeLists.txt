@@ -10,6 +10,9 @@ option(TLSPH_NATIVE_ARCH "Compile host code for this machine's CPU (-march=nativ
 # MPI (Open MPI from Debian's libopenmpi-dev; any MPI 3): the halo exchange of many-rank runs
 # (include/tlsph/HaloExchange.hpp) and its tests under mpirun. Used when found.
 option(TLSPH_ENABLE_MPI "Use MPI when it is found" ON)
+# The test command sets this: a machine without MPI (or with a serial HDF5) then fails to
+# configure instead of passing without the many-rank tests.
+option(TLSPH_REQUIRE_MPI "Fail the configuration when MPI with a parallel HDF5 is not found" OFF)
 # A host build that takes every choice of the CUDA build but the hardware (include/tlsph/MemorySpaces.hpp):
 # the step's data in a memory space of its own whose mirrors are copies, LayoutLeft Views where a
 # GPU gives them, the GPU's defaults, and a stop where host code reads device memory or a copy
@@ -50,6 +53,10 @@ if(MPI_CXX_FOUND)
   endif()
 endif()
 message(STATUS "tlsph: MPI ${TLSPH_HAVE_MPI}")
+if(TLSPH_REQUIRE_MPI AND NOT TLSPH_HAVE_MPI)
+  message(FATAL_ERROR "tlsph: TLSPH_REQUIRE_MPI is on, but MPI with a parallel HDF5 was not found "
+                      "(Debian: libopenmpi-dev libhdf5-openmpi-dev; scripts/install-deps.sh installs them)")
+endif()
 
 if(TLSPH_DEVICE_SHAPED_HOST)
   if(Kokkos_ENABLE_CUDA OR NOT Kokkos_ENABLE_OPENMP OR Kokkos_VERSION VERSION_GREATER_EQUAL 4.0)

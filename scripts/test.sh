@@ -5,7 +5,7 @@ top=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${TLSPH_BUILD_DIR:-$top/build}
 shaped=${TLSPH_DEVICE_SHAPED_BUILD_DIR:-$top/build-device-shaped}
 t0=$SECONDS
-bash "$top/scripts/build.sh" "$build"
+bash "$top/scripts/build.sh" "$build" -DTLSPH_REQUIRE_MPI=ON # the many-rank tests must run
 # Where nvcc exists, the CUDA build is compiled too (no run: no GPU here), so a change that breaks
 # device code fails here. Cold: about 10 minutes on 2 cores (Kokkos CUDA + tlsph); warm: seconds.
 bash "$top/scripts/build-cuda.sh" --if-nvcc "${TLSPH_CUDA_BUILD_DIR:-$top/build-cuda}"

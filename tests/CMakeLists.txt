@@ -111,8 +111,11 @@ if(TLSPH_HAVE_MPI)
     set_tests_properties(mpi_${ranks}ranks PROPERTIES LABELS unit PROCESSORS 2 TIMEOUT 300
       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_PROC_BIND=false;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
   endforeach()
-  # The 3-rank job continues a checkpoint of the 2-rank job (MpiRun.ACheckpointOfAnotherRankCount...).
-  set_tests_properties(mpi_3ranks PROPERTIES DEPENDS mpi_2ranks)
+  # The 3-rank job continues a checkpoint of the 2-rank job (MpiRun.ACheckpointOfAnotherRankCount...):
+  # a fixture, so that `ctest -R mpi_3ranks` runs the 2-rank job first and a failed 2-rank job
+  # leaves the 3-rank job not run (a failure), not skipped.
+  set_tests_properties(mpi_2ranks PROPERTIES FIXTURES_SETUP mpi_checkpoint_of_two_ranks)
+  set_tests_properties(mpi_3ranks PROPERTIES FIXTURES_REQUIRED mpi_checkpoint_of_two_ranks)
 endif()
 
 if(NOT TLSPH_DEVICE_SHAPED_HOST) # the main build's job

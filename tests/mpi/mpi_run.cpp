@@ -201,9 +201,12 @@ TEST(MpiRun, ACheckpointOfAnotherRankCountContinuesHere)
     for (int r = 2; r < worldSize() && other == 0; ++r) // the jobs CTest ran before this one
         if (fs::exists(keptRun(r).string() + middle))
             other = r;
-    if (other == 0)
-        GTEST_SKIP() << "no checkpoint of another rank count in " << keptRun(0).parent_path()
-                     << " (CTest's 2-rank job writes one before the 3-rank job)";
+    if (worldSize() == 2 && other == 0)
+        GTEST_SKIP() << "the 2-rank job writes the checkpoint that the 3-rank job continues";
+    // On 3 ranks the 2-rank job's checkpoint must be there (CTest's fixture runs that job first):
+    // a missing one is a failure of that job, not a reason to skip this test.
+    ASSERT_NE(other, 0) << "no checkpoint of another rank count in " << keptRun(0).parent_path()
+                        << ": the 2-rank job (ctest's mpi_2ranks) did not write it";
     auto const root = sharedFolder("other_ranks");
     auto const file = writeCase(root, plateCase);
     auto const s = run(file, root + "/out", false, keptRun(other).string() + middle);
